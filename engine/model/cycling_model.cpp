@@ -5,6 +5,21 @@
 
 namespace fes {
 
+namespace {
+
+bool validPhysiology(const Physiology& p) {
+  for (const auto& leg : p.strength) {
+    for (double s : leg) {
+      if (!(s >= 0.0 && s <= 5.0)) return false;
+    }
+  }
+  return p.fes_activation_time_constant_s > 0.005 && p.fes_activation_time_constant_s < 1.0 &&
+         p.passive_stiffness_scale >= 0.0 && p.passive_stiffness_scale <= 10.0 &&
+         p.passive_damping_scale >= 0.0 && p.passive_damping_scale <= 10.0;
+}
+
+}  // namespace
+
 Excitation excitationFromPattern(const Pattern& pattern, double crank_rad) {
   Excitation e;
   for (int g = 0; g < kMuscleGroupCount; ++g) {
@@ -21,7 +36,8 @@ Result<CyclingModel> CyclingModel::build(const Setup& setup, const ModelOptions&
     return Error{problem};
   }
   if (options.physics_substeps < 1 || options.control_step_s <= 0.0 ||
-      options.solver_iterations < 1 || !(options.loop_erp > 0.0 && options.loop_erp <= 1.0)) {
+      options.solver_iterations < 1 || !(options.loop_erp > 0.0 && options.loop_erp <= 1.0) ||
+      !validPhysiology(options.physiology)) {
     return Error{source + ": invalid model options"};
   }
   CyclingModel m;
@@ -39,7 +55,7 @@ Result<CyclingModel> CyclingModel::build(const Setup& setup, const ModelOptions&
   // gluteus maximus. The others are paralysed and unstimulated: passive forces only.
   for (int i = 0; i < kMusclesPerLeg; ++i) {
     m.stimulated_group_[i] = -1;
-    m.active_force_scale_[i] = 1.0;
+    m.active_force_scale_[0][i] = m.active_force_scale_[1][i] = 1.0;
     switch (static_cast<model::MuscleId>(i)) {
       case model::MuscleId::rect_fem:
       case model::MuscleId::vasti:
@@ -55,10 +71,13 @@ Result<CyclingModel> CyclingModel::build(const Setup& setup, const ModelOptions&
         break;
     }
     if (m.stimulated_group_[i] >= 0) {
-      m.active_force_scale_[i] = setup.stimulation_max_recruitment;
-      // FES-induced activation is slower than natural activation (paper: 100 ms)
-      for (auto& leg : m.muscles_) {
-        leg[i].parameters.activation_time_constant_s = model::kFesActivationTimeConstant_s;
+      const int group = m.stimulated_group_[i];
+      for (int leg = 0; leg < kLegs; ++leg) {
+        m.active_force_scale_[leg][i] =
+            setup.stimulation_max_recruitment * options.physiology.strength[leg][group];
+        // FES-induced activation is slower than natural activation (paper: 100 ms)
+        m.muscles_[leg][i].parameters.activation_time_constant_s =
+            options.physiology.fes_activation_time_constant_s;
       }
     }
   }
@@ -91,6 +110,10 @@ Result<CyclingModel> CyclingModel::build(const Setup& setup, const ModelOptions&
   }
   m.hip_passive_ = model::hipPassiveParameters();
   m.knee_passive_ = model::kneePassiveParameters();
+  for (auto* joint : {&m.hip_passive_, &m.knee_passive_}) {
+    joint->stiffness_Nm *= options.physiology.passive_stiffness_scale;
+    joint->damping_Nm_per_rad_s *= options.physiology.passive_damping_scale;
+  }
   return m;
 }
 

@@ -16,6 +16,19 @@
 
 namespace fes {
 
+// How a body differs from the nominal model built from the measurements. Identity for
+// the measured model the learner uses; the virtual cyclist sets its hidden "true"
+// values here (devices/virtual_cyclist).
+struct Physiology {
+  // multiplies each stimulated group's active force (after FES recruitment), per leg
+  // (0 = right, 1 = left); weaker or stronger than assumed, and asymmetric
+  std::array<std::array<double, kMuscleGroupCount>, 2> strength{{{1.0, 1.0, 1.0}, {1.0, 1.0, 1.0}}};
+  double fes_activation_time_constant_s = model::kFesActivationTimeConstant_s;
+  double passive_stiffness_scale = 1.0;  // multiplies the joints' passive stiffening moment
+  double passive_damping_scale = 1.0;    // multiplies the joints' viscous damping
+  bool operator==(const Physiology&) const = default;
+};
+
 struct ModelOptions {
   double control_step_s = 0.05;   // the RL time step; physics substeps divide it
   int physics_substeps = 14;      // 50 ms / 14 = 3.57 ms physics step
@@ -26,12 +39,16 @@ struct ModelOptions {
   bool passive_joint_moments = true;
   bool trainer_losses = true;  // rolling resistance + viscous loss
   double gravity_m_s2 = 9.81;
+  Physiology physiology{};
 };
 
 // Normalised stimulation per stimulated muscle group and leg, [0, 1].
 struct Excitation {
   std::array<double, kMuscleGroupCount> right{};
   std::array<double, kMuscleGroupCount> left{};
+  // an external forward torque on the crank (an assisting push or motor), N m; not
+  // stimulation, but held over the same step
+  double assist_crank_torque_Nm = 0.0;
 };
 
 // Excitation that `pattern` prescribes at right-crank angle `crank_rad` (left leg +180°).
@@ -67,8 +84,9 @@ class CyclingModel {
   int stimulatedGroup(int index) const { return stimulated_group_[index]; }
   // False for the muscles that span only the (locked) ankle.
   bool spansHipOrKnee(int index) const { return spans_hip_or_knee_[index]; }
-  // Fraction of the maximum active force at full excitation (FES recruitment) or 1.
-  double activeForceScale(int index) const { return active_force_scale_[index]; }
+  // Fraction of the maximum active force at full excitation (FES recruitment times the
+  // physiology's strength) or 1 for the unstimulated muscles.
+  double activeForceScale(int leg, int index) const { return active_force_scale_[leg][index]; }
   const model::PassiveJointParameters& hipPassive() const { return hip_passive_; }
   const model::PassiveJointParameters& kneePassive() const { return knee_passive_; }
 
@@ -83,7 +101,7 @@ class CyclingModel {
   std::array<std::vector<model::MusclePath>, kLegs> muscles_;
   std::array<std::array<model::MusclePathTable, kMusclesPerLeg>, kLegs> path_tables_;
   std::array<int, kMusclesPerLeg> stimulated_group_{};
-  std::array<double, kMusclesPerLeg> active_force_scale_{};
+  std::array<std::array<double, kMusclesPerLeg>, kLegs> active_force_scale_{};
   std::array<bool, kMusclesPerLeg> spans_hip_or_knee_{};
   model::PassiveJointParameters hip_passive_{};
   model::PassiveJointParameters knee_passive_{};

@@ -224,6 +224,9 @@ void step(const CyclingModel& model, CyclingState& state, const Excitation& exci
       b.addJointTorque(kCrank, -trainer.rolling_resistance_Nm * std::tanh(cadence / 0.05) -
                                    trainer.viscous_Nm_per_rad_s * cadence);
     }
+    if (excitation.assist_crank_torque_Nm != 0.0) {
+      b.addJointTorque(kCrank, excitation.assist_crank_torque_Nm);
+    }
     for (int leg = 0; leg < kLegs; ++leg) {
       const double q_hip = b.getJointPos(femurLink(leg));
       const double qd_hip = b.getJointVel(femurLink(leg));
@@ -251,7 +254,7 @@ void step(const CyclingModel& model, CyclingState& state, const Excitation& exci
           const double mtu_velocity =
               -(geo.moment_arm_hip_m * qd_hip + geo.moment_arm_knee_m * qd_knee);
           const auto ms = model::rigidTendonMuscle(path.parameters, geo.length_m, mtu_velocity,
-                                                   out.activation * model.activeForceScale(i));
+                                                   out.activation * model.activeForceScale(leg, i));
           out.force_N = ms.tendon_force_N;
           out.length_m = geo.length_m;
           out.moment_arm_hip_m = geo.moment_arm_hip_m;
