@@ -6,6 +6,7 @@
 // wraps the real device: the engine never holds a raw stimulator.
 #include <array>
 #include <optional>
+#include <string>
 
 #include "pattern/pattern.h"
 
@@ -51,6 +52,12 @@ class Stimulator {
   virtual bool send(const StimulationCommand& command) = 0;
   // All channels to zero at once; the emergency path, must not wait on anything.
   virtual void stopAll() = 0;
+  // The command the device is applying now, after any clamping or ramping by a layer in
+  // between (what a recording must store); nothing when the implementation cannot say.
+  virtual std::optional<StimulationCommand> lastApplied() const { return std::nullopt; }
+  // Why the stimulator stopped accepting commands (safety latch, lost device); empty
+  // while it accepts them.
+  virtual std::string stopReason() const { return {}; }
 };
 
 // The session's time base. Hardware: the wall clock, and waiting sleeps. Virtual

@@ -1,0 +1,78 @@
+#include "session/session_runner.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace fes::session {
+
+Recording runSession(const Pattern& pattern, const std::string& name,
+                     const StimulationSettings& settings, const SessionOptions& options,
+                     RigPorts& rig) {
+  Recording rec;
+  rec.session = name;
+  rec.pattern = pattern;
+  rec.sample_period_s = options.update_period_s;
+  const long updates = std::lround(options.seconds / options.update_period_s);
+  rec.samples.reserve(static_cast<size_t>(updates + 1));
+  const double t0 = rig.clock->now_s();
+  double forward_deg = 0.0, last_angle = NAN;
+  bool assisting = false;
+  for (long k = 0; k <= updates; ++k) {
+    const double t = t0 + static_cast<double>(k) * options.update_period_s;
+    rig.clock->waitUntil(t);
+    if (options.cancel && options.cancel->load()) {
+      rig.stimulator->stopAll();
+      rec.stop_reason = "cancelled";
+      break;
+    }
+    RecordingSample s;
+    s.time_s = t - t0;
+    const auto reading = rig.sensor->latest();
+    std::array<double, kMuscleGroupCount> right{}, left{};
+    if (reading) {
+      s.crank_angle_deg = reading->crank_angle_deg;
+      s.cadence_rpm = reading->cadence_rpm;
+      const double theta = reading->crank_angle_deg * std::numbers::pi / 180.0;
+      for (const StimulationWindow& w : pattern.muscles) {
+        right[static_cast<int>(w.muscle)] = pattern.rightIntensity(w.muscle, theta);
+        left[static_cast<int>(w.muscle)] = pattern.leftIntensity(w.muscle, theta);
+      }
+      if (!std::isnan(last_angle)) {
+        // the shorter way round between two readings 25 ms apart
+        const double d = std::remainder(reading->crank_angle_deg - last_angle, 360.0);
+        forward_deg += d;
+      }
+      last_angle = reading->crank_angle_deg;
+    }
+    const bool assist_now = options.assisted_start && rig.assist && s.time_s < options.assist_s;
+    if (rig.assist && assist_now != assisting) {
+      rig.assist->setAssistTorque(assist_now ? options.assist_torque_Nm : 0.0);
+      assisting = assist_now;
+    }
+    s.assisted = assist_now;
+    s.start_up = assist_now || forward_deg < options.start_up_deg;
+    // the last sample only observes the state the session ended in
+    const bool final_sample = k == updates;
+    const StimulationCommand wanted =
+        final_sample ? commandFor(settings, {}, {}) : commandFor(settings, right, left);
+    if (!rig.stimulator->send(wanted)) {
+      rig.stimulator->stopAll();
+      rec.stopped_by_safety = true;
+      rec.stop_reason = rig.stimulator->stopReason();
+      if (rec.stop_reason.empty()) rec.stop_reason = "the stimulator refused the command";
+      break;
+    }
+    const StimulationCommand applied = rig.stimulator->lastApplied().value_or(wanted);
+    for (int g = 0; g < kMuscleGroupCount; ++g) {
+      s.stimulation_right[g] = intensityOf(settings, applied, g);
+      s.stimulation_left[g] = intensityOf(settings, applied, kMuscleGroupCount + g);
+    }
+    rec.samples.push_back(s);
+    if (options.progress) options.progress(s.time_s, s.cadence_rpm);
+  }
+  if (assisting && rig.assist) rig.assist->setAssistTorque(0.0);
+  rig.stimulator->send(commandFor(settings, {}, {}));
+  return rec;
+}
+
+}  // namespace fes::session
