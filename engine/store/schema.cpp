@@ -1,0 +1,179 @@
+#include "store/schema.h"
+
+namespace fes::store {
+
+namespace {
+
+// created_at of every top-level row: ISO-8601 UTC with milliseconds, set by SQLite.
+#define FES_CREATED_AT "created_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))"
+
+// Version 1: the initial schema. Child rows of a session (samples, transitions) are keyed
+// by (session_id, position) WITHOUT ROWID so a session's rows are stored together and
+// the primary key doubles as the foreign-key index.
+constexpr std::string_view kVersion1 = R"sql(
+CREATE TABLE schema_migrations (
+  version INTEGER PRIMARY KEY,
+  description TEXT NOT NULL,
+  applied_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+
+CREATE TABLE setups (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  name TEXT NOT NULL,
+  setup_json TEXT NOT NULL CHECK (json_valid(setup_json))
+);
+
+CREATE TABLE models (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  setup_id INTEGER NOT NULL REFERENCES setups(id),
+  options_json TEXT NOT NULL CHECK (json_valid(options_json)),
+  description TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX models_setup_id ON models(setup_id);
+
+CREATE TABLE riders (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  name TEXT NOT NULL,
+  virtual_seed INTEGER,
+  spec TEXT NOT NULL DEFAULT ''
+);
+
+CREATE TABLE pipeline_runs (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  label TEXT NOT NULL DEFAULT '',
+  seed INTEGER,
+  setup_id INTEGER REFERENCES setups(id),
+  settings_json TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(settings_json))
+);
+CREATE INDEX pipeline_runs_setup_id ON pipeline_runs(setup_id);
+
+CREATE TABLE patterns (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  name TEXT NOT NULL,
+  origin TEXT NOT NULL CHECK (origin IN
+    ('default', 'model_based', 'session_variant', 'fine_tuned', 'emg', 'manual')),
+  parent_pattern_id INTEGER REFERENCES patterns(id),
+  pattern_json TEXT NOT NULL CHECK (json_valid(pattern_json))
+);
+CREATE INDEX patterns_parent_pattern_id ON patterns(parent_pattern_id);
+
+CREATE TABLE training_runs (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  kind TEXT NOT NULL CHECK (kind IN ('sac', 'cql')),
+  pipeline_run_id INTEGER REFERENCES pipeline_runs(id),
+  setup_id INTEGER REFERENCES setups(id),
+  model_id INTEGER REFERENCES models(id),
+  from_pattern_id INTEGER REFERENCES patterns(id),
+  produced_pattern_id INTEGER REFERENCES patterns(id),
+  settings_json TEXT NOT NULL CHECK (json_valid(settings_json)),
+  summary_json TEXT NOT NULL CHECK (json_valid(summary_json)),
+  agent BLOB,
+  wall_s REAL NOT NULL CHECK (wall_s >= 0)
+);
+CREATE INDEX training_runs_pipeline_run_id ON training_runs(pipeline_run_id);
+CREATE INDEX training_runs_setup_id ON training_runs(setup_id);
+CREATE INDEX training_runs_model_id ON training_runs(model_id);
+CREATE INDEX training_runs_from_pattern_id ON training_runs(from_pattern_id);
+CREATE INDEX training_runs_produced_pattern_id ON training_runs(produced_pattern_id);
+
+CREATE TABLE sessions (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  pipeline_run_id INTEGER REFERENCES pipeline_runs(id),
+  ordinal INTEGER NOT NULL CHECK (ordinal >= 1),
+  label TEXT NOT NULL DEFAULT '',
+  pattern_id INTEGER NOT NULL REFERENCES patterns(id),
+  rider_id INTEGER NOT NULL REFERENCES riders(id),
+  kind TEXT NOT NULL CHECK (kind IN ('adjustment', 'evaluation')),
+  planned_s REAL NOT NULL CHECK (planned_s > 0),
+  start_crank_deg REAL NOT NULL CHECK (start_crank_deg >= 0 AND start_crank_deg < 360),
+  sample_period_s REAL NOT NULL CHECK (sample_period_s > 0),
+  assisted INTEGER NOT NULL CHECK (assisted IN (0, 1)),
+  mean_rpm REAL,
+  sd_rpm REAL CHECK (sd_rpm >= 0),
+  stopped_by_safety INTEGER NOT NULL CHECK (stopped_by_safety IN (0, 1)),
+  stop_reason TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX sessions_pipeline_run_id ON sessions(pipeline_run_id);
+CREATE INDEX sessions_pattern_id ON sessions(pattern_id);
+CREATE INDEX sessions_rider_id ON sessions(rider_id);
+
+CREATE TABLE session_samples (
+  session_id INTEGER NOT NULL REFERENCES sessions(id) ON DELETE CASCADE,
+  sample_index INTEGER NOT NULL CHECK (sample_index >= 0),
+  time_s REAL NOT NULL CHECK (time_s >= 0),
+  crank_angle_deg REAL NOT NULL CHECK (crank_angle_deg >= 0 AND crank_angle_deg < 360),
+  cadence_rpm REAL NOT NULL,
+  stim_quadriceps_right REAL NOT NULL CHECK (stim_quadriceps_right BETWEEN 0 AND 1),
+  stim_hamstrings_right REAL NOT NULL CHECK (stim_hamstrings_right BETWEEN 0 AND 1),
+  stim_gluteus_maximus_right REAL NOT NULL CHECK (stim_gluteus_maximus_right BETWEEN 0 AND 1),
+  stim_quadriceps_left REAL NOT NULL CHECK (stim_quadriceps_left BETWEEN 0 AND 1),
+  stim_hamstrings_left REAL NOT NULL CHECK (stim_hamstrings_left BETWEEN 0 AND 1),
+  stim_gluteus_maximus_left REAL NOT NULL CHECK (stim_gluteus_maximus_left BETWEEN 0 AND 1),
+  assisted INTEGER NOT NULL CHECK (assisted IN (0, 1)),
+  start_up INTEGER NOT NULL CHECK (start_up IN (0, 1)),
+  PRIMARY KEY (session_id, sample_index)
+) WITHOUT ROWID;
+
+CREATE TABLE transitions (
+  session_id INTEGER NOT NULL REFERENCES sessions(id) ON DELETE CASCADE,
+  step INTEGER NOT NULL CHECK (step >= 0),
+  leg TEXT NOT NULL CHECK (leg IN ('right', 'left')),
+  state_dim INTEGER NOT NULL CHECK (state_dim BETWEEN 1 AND 16),
+  action_dim INTEGER NOT NULL CHECK (action_dim BETWEEN 1 AND 16),
+  state BLOB NOT NULL CHECK (length(state) = 4 * state_dim),
+  action BLOB NOT NULL CHECK (length(action) = 4 * action_dim),
+  reward REAL NOT NULL,
+  next_state BLOB NOT NULL CHECK (length(next_state) = 4 * state_dim),
+  done INTEGER NOT NULL CHECK (done IN (0, 1)),
+  PRIMARY KEY (session_id, step, leg)
+) WITHOUT ROWID;
+
+CREATE TABLE evaluations (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  pipeline_run_id INTEGER REFERENCES pipeline_runs(id),
+  pattern_id INTEGER NOT NULL REFERENCES patterns(id),
+  rider_id INTEGER REFERENCES riders(id),
+  session_id INTEGER REFERENCES sessions(id),
+  duration_s REAL NOT NULL CHECK (duration_s > 0),
+  mean_rpm REAL NOT NULL,
+  sd_rpm REAL NOT NULL CHECK (sd_rpm >= 0)
+);
+CREATE INDEX evaluations_pipeline_run_id ON evaluations(pipeline_run_id);
+CREATE INDEX evaluations_pattern_id ON evaluations(pattern_id);
+CREATE INDEX evaluations_rider_id ON evaluations(rider_id);
+CREATE INDEX evaluations_session_id ON evaluations(session_id);
+
+PRAGMA application_id = 1178948419;
+)sql";
+
+#undef FES_CREATED_AT
+
+}  // namespace
+
+const std::vector<Migration>& migrations() {
+  static const std::vector<Migration> all = {
+      {1,
+       "initial schema: setups, models, riders, pipeline runs, patterns, training runs, "
+       "sessions with samples and transitions, evaluations",
+       kVersion1},
+  };
+  return all;
+}
+
+const std::vector<std::string_view>& tableNames() {
+  static const std::vector<std::string_view> names = {
+      "setups",      "models",        "riders",           "pipeline_runs",
+      "patterns",    "training_runs", "sessions",         "session_samples",
+      "transitions", "evaluations",   "schema_migrations"};
+  return names;
+}
+
+}  // namespace fes::store
