@@ -36,7 +36,7 @@ target_include_directories(fes_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS})
 target_compile_definitions(fes_bullet INTERFACE BT_USE_DOUBLE_PRECISION)
 target_link_libraries(fes_bullet INTERFACE BulletDynamics-float64 BulletCollision-float64
                       LinearMath-float64)
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Svg)
 
 enable_testing()
 

@@ -5,3 +5,11 @@ target_compile_definitions(test_cli PRIVATE
   FES_BIN="$<TARGET_FILE:fescycle>" FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(test_cli fescycle)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# PNG export of the engine's SVG plots (Qt SVG, offscreen): app/png_export.cpp compiled in.
+add_executable(test_png_export test_png_export.cpp ${PROJECT_SOURCE_DIR}/app/png_export.cpp)
+target_include_directories(test_png_export PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(test_png_export PRIVATE fescycle_engine fes_warnings Qt6::Gui Qt6::Svg
+                      GTest::gtest_main)
+gtest_discover_tests(test_png_export DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT QT_QPA_PLATFORM=offscreen)
