@@ -6,6 +6,7 @@
 #include <QStringList>
 #include <iostream>
 
+#include "emg_command.h"
 #include "exit_codes.h"
 #include "headless_command.h"
 #include "simulate_command.h"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   if (args.size() >= 2 && args.at(1) == "simulate") return fes::app::runSimulateCommand(args);
   if (args.size() >= 2 && args.at(1) == "train") return fes::app::runTrainCommand(args);
   if (args.size() >= 2 && args.at(1) == "study") return fes::app::runStudyCommand(args);
+  if (args.size() >= 2 && args.at(1) == "emg") return fes::app::runEmgCommand(args);
   if (args.contains("--version")) {
     std::cout << "fescycle " << FES_VERSION << "\n";
     return fes::app::kExitOk;
@@ -35,7 +37,8 @@ int main(int argc, char** argv) {
                  "       fescycle train [--setup FILE] [--muscles 2|3] [--seed N] [--beta B] "
                  "[--max-episodes N] --out DIR\n"
                  "       fescycle study robustness [--setups DIR] [--muscles 2|3|both] "
-                 "[--seed N] [--limit N] [--out FILE.json]\n";
+                 "[--seed N] [--limit N] [--out FILE.json]\n"
+                 "       fescycle emg --recording FILE.csv [--out FILE] [--name NAME] [--json]\n";
     return fes::app::kExitOk;
   }
   std::cerr << "fescycle: unknown command '" << args.at(1).toStdString() << "' (try --help)\n";

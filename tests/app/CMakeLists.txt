@@ -13,3 +13,13 @@ target_link_libraries(test_png_export PRIVATE fescycle_engine fes_warnings Qt6::
                       GTest::gtest_main)
 gtest_discover_tests(test_png_export DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600 ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
+# `fescycle emg`: good and bad EMG recordings through the binary (exit codes, messages, files);
+# the engine builds the synthetic recordings.
+add_executable(test_emg_cli test_emg_cli.cpp)
+target_link_libraries(test_emg_cli PRIVATE fescycle_engine fes_warnings
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_emg_cli PRIVATE
+  FES_BIN="$<TARGET_FILE:fescycle>" FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+add_dependencies(test_emg_cli fescycle)
+gtest_discover_tests(test_emg_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
