@@ -41,6 +41,7 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Svg)
 enable_testing()
 
 add_subdirectory(engine)
+add_subdirectory(devices)
 add_subdirectory(app)
 if(FES_BUILD_TESTS)
   find_package(GTest REQUIRED)

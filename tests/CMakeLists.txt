@@ -18,6 +18,17 @@ foreach(test_source IN LISTS FES_ENGINE_TESTS)
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+# One GoogleTest executable per tested devices unit: tests/devices/test_<unit>.cpp.
+file(GLOB FES_DEVICES_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/devices/test_*.cpp)
+foreach(test_source IN LISTS FES_DEVICES_TESTS)
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE fescycle_devices fes_warnings GTest::gtest_main)
+  target_compile_definitions(${test_name} PRIVATE
+    FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
 add_subdirectory(app)
 if(FES_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)

@@ -84,6 +84,23 @@ struct RigPorts {
   CrankAssist* assist = nullptr;
 };
 
+// A rig a method can run sessions on: the ports, plus what happens between sessions.
+// Real rig: the user parks the crank and rests. Virtual cyclist: the crank is put at
+// rest at the angle and the rider's fatigue recovers over the rest.
+class SessionRig {
+ public:
+  virtual ~SessionRig() = default;
+  virtual RigPorts ports() = 0;
+  // Rest with no stimulation (fatigue recovers); then the crank at rest at start_crank_deg
+  // and the session clock at 0.
+  virtual void rest(double seconds) = 0;
+  virtual void prepareSession(double start_crank_deg) = 0;
+  // Clears a safety stop after a session ended by one, so the next can run; false when
+  // the stop cannot be cleared (e-stop pressed, device lost): the method must end.
+  virtual bool clearSafetyStop() = 0;
+  virtual std::string describe() const = 0;  // for reports: "virtual cyclist 'typical'"
+};
+
 // How normalised pattern intensity [0, 1] becomes pulses: intensity x the channel's
 // configured maximum current at a fixed pulse width and frequency (the user sets the
 // maximum per muscle at the rider's comfort and motor threshold).

@@ -1,0 +1,171 @@
+#include "safety/safety_layer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fes::devices {
+namespace {
+
+constexpr double kTimeEps_s = 1e-9;
+
+// a finite, positive value or 0 (NaN, +-inf and negatives carry no meaning for a pulse)
+double positiveOrZero(double v) { return std::isfinite(v) && v > 0.0 ? v : 0.0; }
+
+bool stimulates(const session::StimulationCommand& command) {
+  return std::any_of(
+      command.channels.begin(), command.channels.end(),
+      [](const session::ChannelPulse& p) { return p.current_mA > 0.0 && p.pulse_width_us > 0.0; });
+}
+
+}  // namespace
+
+const char* toString(SafetyFault fault) {
+  switch (fault) {
+    case SafetyFault::none:
+      return "";
+    case SafetyFault::emergency_stop:
+      return "emergency stop";
+    case SafetyFault::stale_crank_data:
+      return "stale crank data";
+    case SafetyFault::crank_stall:
+      return "crank stall";
+    case SafetyFault::lost_device:
+      return "lost device";
+  }
+  return "unknown fault";
+}
+
+Result<std::unique_ptr<SafetyLayer>> SafetyLayer::create(session::Stimulator& device,
+                                                         session::CrankSensor& sensor,
+                                                         const session::SessionClock& clock,
+                                                         const SafetyLimits& limits) {
+  if (const std::string problem = validateSafetyLimits(limits); !problem.empty()) {
+    return Error{problem};
+  }
+  return std::unique_ptr<SafetyLayer>(new SafetyLayer(device, sensor, clock, limits));
+}
+
+SafetyLayer::SafetyLayer(session::Stimulator& device, session::CrankSensor& sensor,
+                         const session::SessionClock& clock, const SafetyLimits& limits)
+    : device_(device), sensor_(sensor), clock_(clock), limits_(limits) {
+  last_sent_.frequency_Hz = limits_.min_frequency_Hz;
+  armed_s_ = last_forward_s_ = clock_.now_s();
+}
+
+void SafetyLayer::stopDevice() {
+  device_.stopAll();
+  last_sent_.channels = {};
+}
+
+void SafetyLayer::latch(SafetyFault reason) {
+  SafetyFault expected = SafetyFault::none;
+  fault_.compare_exchange_strong(expected, reason, std::memory_order_acq_rel);
+  device_.stopAll();
+}
+
+void SafetyLayer::emergencyStop() { latch(SafetyFault::emergency_stop); }
+
+void SafetyLayer::stopAll() {
+  stopped_.store(true, std::memory_order_release);
+  device_.stopAll();
+}
+
+void SafetyLayer::reset() {
+  fault_.store(SafetyFault::none, std::memory_order_release);
+  stopped_.store(false, std::memory_order_release);
+  last_sent_.channels = {};
+  armed_s_ = last_forward_s_ = clock_.now_s();
+  stall_since_s_.reset();
+}
+
+SafetyFault SafetyLayer::watchdog(double now, bool stimulating) {
+  const std::optional<session::CrankReading> reading = sensor_.latest();
+  // no reading yet: its age counts from when the layer was armed
+  const double age = reading ? now - reading->time_s : now - armed_s_;
+  // a reading from the future or with non-finite values is not from this session's crank
+  const bool usable =
+      !reading || (reading->time_s <= now + kTimeEps_s && std::isfinite(reading->cadence_rpm) &&
+                   std::isfinite(reading->crank_angle_deg));
+  if (!usable || !(age <= limits_.stale_sensor_timeout_s + kTimeEps_s)) {
+    return SafetyFault::stale_crank_data;
+  }
+  const double cadence_rpm = reading ? std::abs(reading->cadence_rpm) : 0.0;
+  if (stimulating && cadence_rpm < limits_.stall_cadence_rpm) {
+    if (!stall_since_s_ || *stall_since_s_ > now) stall_since_s_ = now;
+    if (now - *stall_since_s_ > limits_.stall_time_s) return SafetyFault::crank_stall;
+  } else {
+    stall_since_s_.reset();
+  }
+  return SafetyFault::none;
+}
+
+session::StimulationCommand SafetyLayer::clamp(const session::StimulationCommand& command,
+                                               double now) const {
+  session::StimulationCommand out;
+  const double f = command.frequency_Hz;
+  const bool frequency_ok = std::isfinite(f) && f > 0.0;
+  out.frequency_Hz = frequency_ok
+                         ? std::clamp(f, limits_.min_frequency_Hz, limits_.max_frequency_Hz)
+                         : limits_.min_frequency_Hz;
+  if (!frequency_ok) return out;  // malformed: no pulses at all
+  // a clock that went backwards (a new session without reset) allows no rise
+  const double rise_mA = limits_.max_current_rise_mA_per_s * std::max(0.0, now - last_forward_s_);
+  for (int c = 0; c < session::kStimulationChannels; ++c) {
+    const session::ChannelPulse& in = command.channels[c];
+    double current = std::min(positiveOrZero(in.current_mA), limits_.max_current_mA[c]);
+    current = std::min(current, last_sent_.channels[c].current_mA + rise_mA);
+    const double width = std::min(positiveOrZero(in.pulse_width_us), limits_.max_pulse_width_us);
+    if (current > 0.0 && width > 0.0) out.channels[c] = {current, width};
+  }
+  return out;
+}
+
+bool SafetyLayer::send(const session::StimulationCommand& command) {
+  if (latched()) {
+    stopDevice();
+    return false;
+  }
+  const double now = clock_.now_s();
+  if (stopped_.exchange(false, std::memory_order_acq_rel)) {
+    last_sent_.channels = {};  // after a stop, ramp up from zero again
+    last_forward_s_ = now;
+  }
+  const session::StimulationCommand safe = clamp(command, now);
+  if (const SafetyFault f = watchdog(now, stimulates(safe)); f != SafetyFault::none) {
+    latch(f);
+    last_sent_.channels = {};
+    return false;
+  }
+  if (latched()) {  // an emergency stop from another thread meanwhile
+    last_sent_.channels = {};
+    return false;
+  }
+  if (!device_.send(safe)) {
+    latch(SafetyFault::lost_device);
+    last_sent_.channels = {};
+    return false;
+  }
+  // an emergency stop from another thread may have come while the command was being
+  // forwarded (it does not wait for us): stop again so that the device never stays on
+  if (latched()) {
+    stopDevice();
+    return false;
+  }
+  last_sent_ = safe;
+  last_forward_s_ = now;
+  return true;
+}
+
+bool SafetyLayer::check() {
+  if (latched()) {
+    stopDevice();
+    return false;
+  }
+  const SafetyFault f = watchdog(clock_.now_s(), stimulates(last_sent_));
+  if (f == SafetyFault::none) return true;
+  latch(f);
+  last_sent_.channels = {};
+  return false;
+}
+
+}  // namespace fes::devices
