@@ -2,91 +2,207 @@
 
 #include <QCommandLineParser>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <nlohmann/json.hpp>
+#include <map>
 
 #include "cli_input.h"
+#include "emg/emg_pattern.h"
+#include "emg/emg_recording.h"
 #include "exit_codes.h"
+#include "pipeline/pipeline.h"
+#include "pipeline/pipeline_output.h"
+#include "png_export.h"
+#include "progress_bar.h"
 #include "resource_paths.h"
-#include "sim/simulate.h"
+#include "virtual_rig/virtual_rig.h"
 
 namespace fes::app {
+namespace {
+
+int invalid(const std::string& message) { return reportInvalidInput("--headless", message); }
+
+std::string windows(const Pattern& p) {
+  std::string out;
+  char text[96];
+  for (const auto& w : p.muscles) {
+    std::snprintf(text, sizeof text, "%s%s %.1f-%.1f deg", out.empty() ? "" : ", ",
+                  toString(w.muscle), w.on_deg, w.off_deg);
+    out += text;
+  }
+  return out.empty() ? "(no stimulation)" : out;
+}
+
+}  // namespace
 
 int runHeadlessCommand(const QStringList& arguments) {
   QCommandLineParser parser;
-  parser.setApplicationDescription("FES Cycle main job without a display.");
+  parser.setApplicationDescription(
+      "The whole method without a display: model, SAC, ten sessions on the rider, CQL "
+      "fine-tuning, 30-s evaluations; report, patterns, recordings, plots and database in DIR.");
   const QCommandLineOption headless_opt("headless", "Run without a display.");
   const QCommandLineOption setup_opt = setupOption();
-  const QCommandLineOption pattern_opt = patternOption();
-  const QCommandLineOption json_opt("json", "Print the result as JSON on stdout.");
-  parser.addOptions({headless_opt, setup_opt, pattern_opt, json_opt});
-  if (!parser.parse(arguments)) {
-    std::cerr << "fescycle: " << parser.errorText().toStdString() << "\n";
-    return kExitInvalidInput;
+  const QCommandLineOption muscles_opt("muscles", "2 (quadriceps, hamstrings) or 3 (+ gluteus).",
+                                       "N", "2");
+  const QCommandLineOption seed_opt("seed", "Random seed, 0-2^53.", "N", "1");
+  const QCommandLineOption beta_opt("beta", "Action penalty weight, 0-10.", "B", "1");
+  const QCommandLineOption cyclist_opt(
+      "cyclist", "Virtual cyclist: a profile (typical, weak, spastic, fatigable, model) or a seed.",
+      "PROFILE|SEED", "typical");
+  const QCommandLineOption out_opt("out", "Output folder.", "DIR", "fescycle-report");
+  const QCommandLineOption assist_opt("assisted-start",
+                                      "Start every session with an assisting push (discarded).");
+  const QCommandLineOption episodes_opt("max-episodes", "SAC episode budget, 10-2000.", "N", "150");
+  const QCommandLineOption finetune_opt(
+      "finetune-steps", "CQL gradient steps, 10-100000.", "N",
+      QString::number(rl::OfflineFineTuneOptions{}.gradient_steps));
+  const QCommandLineOption cql_weight_opt("cql-weight",
+                                          "Weight of CQL's conservative term, 0-100 (0 = SAC).",
+                                          "W", QString::number(rl::CqlConfig{}.weight));
+  const QCommandLineOption evaluation_opt("evaluation-seconds",
+                                          "Length of each evaluation, 5-600 s.", "S", "30");
+  const QCommandLineOption svg_only_opt("no-png", "Write the plots as SVG only.");
+  const QCommandLineOption emg_opt("emg",
+                                   "EMG recording (fescycle emg format): its pattern is "
+                                   "evaluated beside the others.",
+                                   "FILE.csv");
+  parser.addOptions({headless_opt, setup_opt, muscles_opt, seed_opt, beta_opt, cyclist_opt, out_opt,
+                     assist_opt, episodes_opt, finetune_opt, evaluation_opt, svg_only_opt, emg_opt,
+                     cql_weight_opt});
+  if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
+
+  bool ok = false;
+  const int muscles = parser.value(muscles_opt).toInt(&ok);
+  if (!ok || (muscles != 2 && muscles != 3)) {
+    return invalid("--muscles = " + parser.value(muscles_opt).toStdString() +
+                   " is not allowed; use 2 or 3");
   }
-  const auto t0 = std::chrono::steady_clock::now();
+  const qulonglong seed = parser.value(seed_opt).toULongLong(&ok);
+  if (!ok || seed > (1ull << 53)) {
+    return invalid("--seed = " + parser.value(seed_opt).toStdString() +
+                   " is outside the allowed range [0, 2^53]");
+  }
+  double beta = 1.0, episodes = 150, finetune_steps = 0, evaluation_s = 30.0;
+  if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
+    return invalid("--beta = " + parser.value(beta_opt).toStdString() +
+                   " is outside the allowed range [0, 10]");
+  }
+  if (!parseBoundedNumber(parser.value(episodes_opt), 10, 2000, &episodes) ||
+      episodes != std::floor(episodes)) {
+    return invalid("--max-episodes = " + parser.value(episodes_opt).toStdString() +
+                   " is not a whole number in [10, 2000]");
+  }
+  if (!parseBoundedNumber(parser.value(finetune_opt), 10, 100000, &finetune_steps) ||
+      finetune_steps != std::floor(finetune_steps)) {
+    return invalid("--finetune-steps = " + parser.value(finetune_opt).toStdString() +
+                   " is not a whole number in [10, 100000]");
+  }
+  double cql_weight = 0.0;
+  if (!parseBoundedNumber(parser.value(cql_weight_opt), 0.0, 100.0, &cql_weight)) {
+    return invalid("--cql-weight = " + parser.value(cql_weight_opt).toStdString() +
+                   " is outside the allowed range [0, 100]");
+  }
+  if (!parseBoundedNumber(parser.value(evaluation_opt), 5.0, 600.0, &evaluation_s)) {
+    return invalid("--evaluation-seconds = " + parser.value(evaluation_opt).toStdString() +
+                   " is outside the allowed range [5, 600] s");
+  }
   const std::string setup_path = parser.value(setup_opt).toStdString();
   const auto setup = loadSetup(setup_path);
-  if (!setup) {
-    std::cerr << "fescycle: " << setup.error() << "\n";
-    return kExitInvalidInput;
-  }
-  const auto pattern = loadPattern(parser.value(pattern_opt).toStdString());
-  if (!pattern) {
-    std::cerr << "fescycle: " << pattern.error() << "\n";
-    return kExitInvalidInput;
-  }
+  if (!setup) return invalid(setup.error());
+  const auto model_t0 = std::chrono::steady_clock::now();
   const auto model = CyclingModel::build(setup.value(), ModelOptions{}, setup_path);
-  if (!model) {
-    std::cerr << "fescycle: " << model.error() << "\n";
-    return kExitInvalidInput;
+  if (!model) return invalid(model.error());
+  const double model_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - model_t0).count();
+
+  pipeline::PipelineOptions options;
+  options.muscles = muscles;
+  options.beta = beta;
+  options.seed = seed;
+  options.training.max_episodes = static_cast<int>(episodes);
+  options.finetune.gradient_steps = static_cast<int>(finetune_steps);
+  options.evaluation_s = evaluation_s;
+  options.finetune.cql.weight = cql_weight;
+  options.session.assisted_start = parser.isSet(assist_opt);
+  if (parser.isSet(emg_opt)) {
+    const auto recording = emg::loadEmgRecording(parser.value(emg_opt).toStdString());
+    if (!recording) return invalid(recording.error());
+    const auto emg_result = emg::emgPattern(recording.value());
+    if (!emg_result) return invalid(emg_result.error());
+    options.emg_pattern = emg_result->pattern;
+    options.emg_pattern->name = "EMG-based";
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  std::cerr << "fescycle: model '" << setup->name << "' built; riding pattern '" << pattern->name
-            << "' for 10 s from 8 start angles\n";
-  nlohmann::ordered_json rides = nlohmann::ordered_json::array();
-  int started = 0;
-  double sum_rpm = 0.0, worst_loop = 0.0;
-  for (int k = 0; k < 8; ++k) {
-    SimulationOptions o;
-    o.seconds = 10.0;
-    o.start_crank_deg = 45.0 * k;
-    const auto s = simulatePattern(model.value(), pattern.value(), o);
-    const bool cycling = s.revolutions >= 5.0;
-    started += cycling ? 1 : 0;
-    sum_rpm += s.mean_rpm;
-    worst_loop = std::max(worst_loop, s.max_loop_error_m);
-    rides.push_back({{"start_deg", o.start_crank_deg},
-                     {"mean_rpm", s.mean_rpm},
-                     {"revolutions", s.revolutions},
-                     {"max_loop_error_m", s.max_loop_error_m},
-                     {"cycling", cycling}});
-    if (!parser.isSet(json_opt)) {
-      std::printf("start %5.1f deg: %6.1f RPM, %5.2f revolutions%s\n", o.start_crank_deg,
-                  s.mean_rpm, s.revolutions, cycling ? "" : "  (did not start)");
+  const std::string cyclist = parser.value(cyclist_opt).toStdString();
+  auto rig = devices::VirtualRig::create(setup.value(), cyclist, options.stimulation);
+  if (!rig) return invalid("--cyclist: " + rig.error());
+
+  std::cerr << "fescycle: setup '" << setup->name << "', " << muscles << " muscles, seed " << seed
+            << ", rider: " << rig.value()->describe() << "\n";
+  std::map<pipeline::Stage, std::unique_ptr<ProgressBar>> bars;
+  pipeline::Stage current = pipeline::Stage::model;
+  const auto stage_t0 = std::chrono::steady_clock::now();
+  auto stage_start = stage_t0;
+  options.progress = [&](pipeline::Stage stage, double fraction, const std::string& message) {
+    if (stage == pipeline::Stage::done) return;
+    if (stage != current) {
+      if (bars.count(current)) bars[current]->finish("done");
+      current = stage;
+      stage_start = std::chrono::steady_clock::now();
+      bars[stage] = std::make_unique<ProgressBar>(pipeline::toString(stage));
     }
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
+    bars[stage]->update(fraction, message,
+                        fraction > 0.02 ? elapsed / fraction * (1.0 - fraction) : -1.0);
+  };
+  auto result = pipeline::runPipeline(model.value(), *rig.value(), options);
+  if (bars.count(current)) bars[current]->finish("done");
+  if (!result) {
+    std::cerr << "fescycle: " << result.error() << "\n";
+    return kExitFailure;
   }
-  const auto t2 = std::chrono::steady_clock::now();
-  const double build_s = std::chrono::duration<double>(t1 - t0).count();
-  const double ride_s = std::chrono::duration<double>(t2 - t1).count();
-  if (parser.isSet(json_opt)) {
-    nlohmann::ordered_json j;
-    j["format"] = "fescycle.headless/1";
-    j["setup"] = setup->name;
-    j["pattern"] = pattern->name;
-    j["rides"] = rides;
-    j["started_from"] = started;
-    j["mean_rpm"] = sum_rpm / 8.0;
-    j["max_loop_error_m"] = worst_loop;
-    j["timings_s"] = {{"build", build_s}, {"rides", ride_s}};
-    std::cout << j.dump(2) << "\n";
-  } else {
-    std::printf("started from %d of 8 angles; mean cadence %.1f RPM; largest loop error %.3f mm\n",
-                started, sum_rpm / 8.0, worst_loop * 1e3);
-    std::printf("timings: build %.3f s, 80 s of riding simulated in %.3f s (%.0fx real time)\n",
-                build_s, ride_s, 80.0 / ride_s);
+  if (result->cancelled) {
+    std::cerr << "fescycle: cancelled; nothing written\n";
+    return kExitFailure;
   }
+
+  pipeline::ReportContext context;
+  context.version = FES_VERSION;
+  context.setup_source = setup_path;
+  context.setup = setup.value();
+  context.rider_spec = cyclist;
+  context.options = options;
+  context.model_build_s = model_s;
+  pipeline::OutputOptions output;
+  output.out_dir = parser.value(out_opt).toStdString();
+  if (!parser.isSet(svg_only_opt)) {
+    output.png = [](const std::string& svg, const std::string& path) {
+      return writePng(svg, path, 1000);
+    };
+  }
+  const auto written = pipeline::writePipelineOutputs(result.value(), context, output);
+  if (!written) {
+    std::cerr << "fescycle: " << written.error() << " (nothing written)\n";
+    return kExitFailure;
+  }
+  const pipeline::PipelineResult& r = result.value();
+  std::printf("model-based pattern: %s\n", windows(r.model_based).c_str());
+  std::printf("fine-tuned pattern:  %s\n", windows(r.fine_tuned.pattern).c_str());
+  for (const auto& e : r.evaluations) {
+    std::printf("evaluation %-12s %5.1f +- %4.1f RPM over %.0f s\n", e.label.c_str(), e.mean_rpm,
+                e.sd_rpm, options.evaluation_s);
+  }
+  if (r.evaluations.size() >= 2 && r.evaluations[0].mean_rpm > 0.0) {
+    std::printf("fine-tuning gain: %+.1f %%\n",
+                100.0 * (r.evaluations[1].mean_rpm / r.evaluations[0].mean_rpm - 1.0));
+  }
+  std::printf(
+      "%zu sessions, %zu transitions; timings: train %.1f s, sessions %.1f s, "
+      "fine-tune %.1f s, evaluation %.1f s, total %.1f s\n",
+      r.sessions.size(), r.transitions.size(), r.timings.train_s, r.timings.sessions_s,
+      r.timings.finetune_s, r.timings.evaluation_s, r.timings.total_s + model_s);
+  std::printf("report: %s/report.json (%zu files)\n", output.out_dir.c_str(), written->size());
   return kExitOk;
 }
 

@@ -1,20 +1,28 @@
 // fescycle: command-line entry point. Wiring only: every command drives the engine.
-//   fescycle --headless [--setup FILE] [--pattern FILE]   the main job without a display
+//   fescycle --headless [--setup FILE] [--cyclist PROFILE|SEED] [--out DIR] ...
+//       the whole method without a display (see --help)
 //   fescycle simulate --setup FILE --pattern FILE --seconds T [--start-deg A] [--json]
 //   fescycle train --setup FILE [--muscles 2|3] [--seed N] [--beta B] --out DIR
 #include <QCoreApplication>
 #include <QStringList>
 #include <iostream>
+#include <string_view>
 
 #include "emg_command.h"
 #include "exit_codes.h"
 #include "headless_command.h"
+#include "png_export.h"
 #include "simulate_command.h"
 #include "study_command.h"
 #include "train_command.h"
 
 int main(int argc, char** argv) {
-  QCoreApplication app(argc, argv);
+  // the headless job renders PNG plots, which needs a (offscreen) QGuiApplication; the
+  // other commands stay plain QCoreApplications
+  bool headless = argc == 1;
+  for (int i = 1; i < argc; ++i) headless = headless || std::string_view(argv[i]) == "--headless";
+  const bool is_command = argc >= 2 && argv[1][0] != '-';
+  const auto app = fes::app::createApplication(argc, argv, headless && !is_command);
   QCoreApplication::setApplicationName("fescycle");
   QCoreApplication::setApplicationVersion(FES_VERSION);
   const QStringList args = QCoreApplication::arguments();
@@ -26,20 +34,25 @@ int main(int argc, char** argv) {
     std::cout << "fescycle " << FES_VERSION << "\n";
     return fes::app::kExitOk;
   }
-  if (args.contains("--headless") || args.size() == 1) {
-    // no GUI is built yet: without arguments the main job runs headless too
-    return fes::app::runHeadlessCommand(args);
-  }
   if (args.contains("--help") || args.contains("-h")) {
-    std::cout << "usage: fescycle [--headless [--setup FILE] [--pattern FILE] [--json]]\n"
+    std::cout << "usage: fescycle [--headless [--setup FILE] [--muscles 2|3] [--seed N] "
+                 "[--beta B] [--cyclist PROFILE|SEED] [--out DIR] [--emg FILE.csv] "
+                 "[--assisted-start] [--max-episodes N] [--finetune-steps N] "
+                 "[--evaluation-seconds S] [--no-png]]\n"
                  "       fescycle simulate --setup FILE --pattern FILE --seconds T "
                  "[--start-deg A] [--json] [--trace FILE.csv]\n"
                  "       fescycle train [--setup FILE] [--muscles 2|3] [--seed N] [--beta B] "
                  "[--max-episodes N] --out DIR\n"
                  "       fescycle study robustness [--setups DIR] [--muscles 2|3|both] "
                  "[--seed N] [--limit N] [--out FILE.json]\n"
+                 "       fescycle study sim-to-real [--setup FILE] [--muscles 2|3] [--seed N] "
+                 "[--riders N] [--first-rider N] [--finetune-steps N] [--out FILE.json]\n"
                  "       fescycle emg --recording FILE.csv [--out FILE] [--name NAME] [--json]\n";
     return fes::app::kExitOk;
+  }
+  if (args.contains("--headless") || args.size() == 1) {
+    // no GUI is built yet: without arguments the main job runs headless too
+    return fes::app::runHeadlessCommand(args);
   }
   std::cerr << "fescycle: unknown command '" << args.at(1).toStdString() << "' (try --help)\n";
   return fes::app::kExitInvalidInput;

@@ -11,6 +11,7 @@
 #include "core/file_io.h"
 #include "exit_codes.h"
 #include "resource_paths.h"
+#include "sim_to_real_command.h"
 #include "study/robustness.h"
 
 namespace fes::app {
@@ -34,6 +35,8 @@ std::string windows(const Pattern& p) {
 }  // namespace
 
 int runStudyCommand(const QStringList& arguments) {
+  if (arguments.size() >= 3 && arguments.at(2) == "sim-to-real")
+    return runSimToRealStudy(arguments);
   QCommandLineParser parser;
   parser.setApplicationDescription("Model-based robustness study (learned vs direct search).");
   parser.addHelpOption();
@@ -54,7 +57,7 @@ int runStudyCommand(const QStringList& arguments) {
   }
   const QStringList positional = parser.positionalArguments();
   if (positional.size() < 2 || positional.at(1) != "robustness") {
-    return invalid("unknown study; available: robustness");
+    return invalid("unknown study; available: robustness, sim-to-real");
   }
   study::RobustnessOptions options;
   const QString m = parser.value(muscles_opt);

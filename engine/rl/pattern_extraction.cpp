@@ -205,4 +205,72 @@ ExtractedPattern extractPattern(const CyclingModel& model, const CyclingEnvConfi
   return out;
 }
 
+ExtractedPattern extractPatternAtCadence(const Policy& policy, int muscles, double cadence_rad_s,
+                                         double step_s, const ExtractionOptions& options) {
+  muscles = std::clamp(muscles, 1, kMaxMuscles);
+  ExtractedPattern out;
+  PolicyCurve curve;
+  std::vector<std::vector<int>> counts(muscles, std::vector<int>(curve.bins, 0));
+  for (int m = 0; m < muscles; ++m) curve.intensity[m].assign(curve.bins, 0.0);
+  const double omega = std::max(cadence_rad_s, 0.1);
+  // whole revolutions, at least the recording time of the model-based extraction
+  const double revolution_s = kTwoPi / omega;
+  const int warmup = static_cast<int>(std::ceil(revolution_s / step_s));
+  const int record = std::max(static_cast<int>(std::lround(options.record_s / step_s)),
+                              static_cast<int>(std::ceil(3.0 * revolution_s / step_s)));
+  float last_right[kMaxMuscles] = {}, last_left[kMaxMuscles] = {};
+  float s_right[kMaxStateDim] = {}, s_left[kMaxStateDim] = {};
+  float a_right[kMaxMuscles] = {}, a_left[kMaxMuscles] = {};
+  for (int t = 0; t < warmup + record; ++t) {
+    const double theta = omega * step_s * t;
+    s_right[0] = static_cast<float>(std::sin(theta));
+    s_right[1] = static_cast<float>(std::cos(theta));
+    s_left[0] = -s_right[0];
+    s_left[1] = -s_right[1];
+    s_right[2] = s_left[2] = static_cast<float>(omega);
+    for (int m = 0; m < muscles; ++m) {
+      s_right[3 + m] = last_right[m];
+      s_left[3 + m] = last_left[m];
+    }
+    policy(s_right, a_right);
+    policy(s_left, a_left);
+    for (int m = 0; m < muscles; ++m) {
+      last_right[m] = std::clamp(a_right[m], 0.0f, 1.0f);
+      last_left[m] = std::clamp(a_left[m], 0.0f, 1.0f);
+    }
+    if (t < warmup) continue;
+    // the action is held over the step: credit every bin the crank sweeps during it
+    const double from = std::fmod(theta, kTwoPi);
+    const int first = static_cast<int>(from / kTwoPi * curve.bins) % curve.bins;
+    const int span = static_cast<int>(omega * step_s / kTwoPi * curve.bins);
+    for (int k = 0; k <= std::min(span, curve.bins - 1); ++k) {
+      const int b = (first + k) % curve.bins;
+      for (int m = 0; m < muscles; ++m) {
+        curve.intensity[m][b] += last_right[m];
+        ++counts[m][b];
+      }
+    }
+  }
+  for (int m = 0; m < muscles; ++m) {
+    for (int b = 0; b < curve.bins; ++b) {
+      if (counts[m][b] > 0) curve.intensity[m][b] /= counts[m][b];
+    }
+    fillGaps(curve.intensity[m], counts[m]);
+  }
+  curve.steady_rpm = omega * 60.0 / kTwoPi;
+  curve.revolutions = static_cast<int>(std::floor(record * step_s / revolution_s));
+  out.curve = curve;
+  out.steady = true;
+  for (int m = 0; m < muscles; ++m) {
+    double on = 0.0, off = 0.0;
+    if (thresholdInterval(out.curve.intensity[m], options.threshold, &on, &off)) {
+      out.pattern.muscles.push_back({static_cast<MuscleGroup>(m), on, off, 1.0});
+    }
+  }
+  if (options.close_start_gaps) {
+    out.start_gap_closed_deg = closeStartGaps(out.pattern, policy, muscles, options.threshold);
+  }
+  return out;
+}
+
 }  // namespace fes::rl

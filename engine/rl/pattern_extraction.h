@@ -50,6 +50,16 @@ double closeStartGaps(Pattern& pattern, const Policy& policy, int muscles, doubl
 ExtractedPattern extractPattern(const CyclingModel& model, const CyclingEnvConfig& env_config,
                                 const Policy& policy, const ExtractionOptions& options = {});
 
+// The same extraction along a steady ride at a given cadence instead of on a model: the
+// crank turns at `cadence_rad_s`, the policy sees [±sin, ±cos, cadence, its own previous
+// action] every step, and its right-leg output is averaged per bin and thresholded as in
+// extractPattern. For a policy fine-tuned on a rider's sessions, whose data hold the
+// rider's cadence and not the model's: querying it at the model's faster cadence would
+// ask it about states it has never seen.
+ExtractedPattern extractPatternAtCadence(const Policy& policy, int muscles, double cadence_rad_s,
+                                         double step_s = 0.05,
+                                         const ExtractionOptions& options = {});
+
 // Thresholds one circular curve (bins over 360 deg) into the dominant ON interval;
 // false when the curve never reaches the threshold. Crossing angles are interpolated
 // linearly between bin centres and rounded to 0.1 deg.

@@ -23,3 +23,12 @@ target_compile_definitions(test_emg_cli PRIVATE
   FES_BIN="$<TARGET_FILE:fescycle>" FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(test_emg_cli fescycle)
 gtest_discover_tests(test_emg_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The whole method through the binary (`fescycle --headless`) on a reduced budget.
+add_executable(test_headless test_headless.cpp)
+target_link_libraries(test_headless PRIVATE fescycle_engine fes_warnings
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_headless PRIVATE
+  FES_BIN="$<TARGET_FILE:fescycle>" FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+add_dependencies(test_headless fescycle)
+gtest_discover_tests(test_headless DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

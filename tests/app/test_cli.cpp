@@ -110,15 +110,6 @@ TEST(Cli, TraceIsACompleteCsv) {
   EXPECT_EQ(rows, 40);  // 1 s at one row per 25 ms
 }
 
-TEST(Cli, HeadlessMainJobStartsTheDefaultRider) {
-  const CliRun r = run("--headless --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["format"], "fescycle.headless/1");
-  EXPECT_GE(j["started_from"].get<int>(), 6);
-  EXPECT_LT(j["max_loop_error_m"].get<double>(), 1e-3);
-}
-
 }  // namespace
 
 namespace {

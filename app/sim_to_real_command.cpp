@@ -1,0 +1,163 @@
+#include "sim_to_real_command.h"
+
+#include <QCommandLineParser>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli_input.h"
+#include "core/file_io.h"
+#include "exit_codes.h"
+#include "pipeline/pipeline.h"
+#include "virtual_rig/virtual_rig.h"
+
+namespace fes::app {
+namespace {
+
+int invalid(const std::string& message) { return reportInvalidInput("study sim-to-real", message); }
+
+std::string windows(const Pattern& p) {
+  std::string out;
+  char buf[64];
+  for (const auto& w : p.muscles) {
+    const char* tag = w.muscle == MuscleGroup::quadriceps   ? "Q"
+                      : w.muscle == MuscleGroup::hamstrings ? "H"
+                                                            : "G";
+    std::snprintf(buf, sizeof buf, "%s%.0f-%.0f ", tag, w.on_deg, w.off_deg);
+    out += buf;
+  }
+  return out.empty() ? "-" : out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int runSimToRealStudy(const QStringList& arguments) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription("Sim-to-real study: fine-tuning gain over seeded riders.");
+  parser.addHelpOption();
+  parser.addPositionalArgument("study", "the command");
+  parser.addPositionalArgument("sim-to-real", "the study");
+  const QCommandLineOption setup_opt = setupOption();
+  const QCommandLineOption muscles_opt("muscles", "2 or 3.", "N", "2");
+  const QCommandLineOption seed_opt("seed", "Training and fine-tuning seed.", "N", "1");
+  const QCommandLineOption riders_opt("riders", "Number of seeded riders, 1-100.", "N", "10");
+  const QCommandLineOption first_opt("first-rider", "Seed of the first rider.", "N", "1");
+  const QCommandLineOption steps_opt("finetune-steps", "CQL gradient steps, 10-100000.", "N",
+                                     QString::number(rl::OfflineFineTuneOptions{}.gradient_steps));
+  const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
+  parser.addOptions({setup_opt, muscles_opt, seed_opt, riders_opt, first_opt, steps_opt, out_opt});
+  if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
+  if (parser.isSet("help")) {
+    std::cout << parser.helpText().toStdString();
+    return kExitOk;
+  }
+  double muscles = 2, seed = 1, riders = 10, first = 1, steps = 0;
+  if (!parseBoundedNumber(parser.value(muscles_opt), 2, 3, &muscles) ||
+      muscles != std::floor(muscles)) {
+    return invalid("--muscles must be 2 or 3");
+  }
+  if (!parseBoundedNumber(parser.value(seed_opt), 0, 9007199254740992.0, &seed)) {
+    return invalid("--seed is outside the allowed range [0, 2^53]");
+  }
+  if (!parseBoundedNumber(parser.value(riders_opt), 1, 100, &riders)) {
+    return invalid("--riders is outside the allowed range [1, 100]");
+  }
+  if (!parseBoundedNumber(parser.value(first_opt), 0, 1e9, &first)) {
+    return invalid("--first-rider is outside the allowed range [0, 1e9]");
+  }
+  if (!parseBoundedNumber(parser.value(steps_opt), 10, 100000, &steps)) {
+    return invalid("--finetune-steps is outside the allowed range [10, 100000]");
+  }
+  const std::string setup_path = parser.value(setup_opt).toStdString();
+  const auto setup = loadSetup(setup_path);
+  if (!setup) return invalid(setup.error());
+  const auto model = CyclingModel::build(setup.value(), ModelOptions{}, setup_path);
+  if (!model) return invalid(model.error());
+
+  pipeline::PipelineOptions options;
+  options.muscles = static_cast<int>(muscles);
+  options.seed = static_cast<std::uint64_t>(seed);
+  options.finetune.gradient_steps = static_cast<int>(steps);
+  rl::TrainingOptions training = options.training;
+  training.muscles = options.muscles;
+  training.beta = options.beta;
+  training.seed = options.seed;
+  std::fprintf(stderr, "sim-to-real: training the model-based pattern once (seed %llu)\n",
+               static_cast<unsigned long long>(options.seed));
+  const rl::TrainingResult trained = rl::trainModelBasedPattern(model.value(), training);
+  if (trained.extracted.pattern.muscles.empty()) {
+    std::cerr << "fescycle study sim-to-real: no model-based pattern was learned\n";
+    return kExitFailure;
+  }
+  std::printf("model-based pattern: %s (%.1f RPM on the model, %d episodes, %.1f s)\n",
+              windows(trained.extracted.pattern).c_str(), trained.selected_score.mean_rpm,
+              trained.episodes, trained.wall_s);
+  std::printf("%-6s %-10s %13s %13s %7s  %-24s %5s %5s\n", "rider", "profile", "model-based",
+              "fine-tuned", "gain", "fine-tuned pattern", "trans", "s");
+  nlohmann::ordered_json table = nlohmann::ordered_json::array();
+  std::vector<double> gains;
+  int wins = 0;
+  for (int k = 0; k < static_cast<int>(riders); ++k) {
+    const std::string spec = std::to_string(static_cast<long long>(first) + k);
+    auto rig = devices::VirtualRig::create(setup.value(), spec, options.stimulation);
+    if (!rig) return invalid("rider " + spec + ": " + rig.error());
+    auto r = pipeline::runRiderStages(model.value(), *rig.value(), options, trained);
+    if (!r) {
+      std::cerr << "fescycle study sim-to-real: rider " << spec << ": " << r.error() << "\n";
+      return kExitFailure;
+    }
+    const auto& e = r->evaluations;
+    const double mb = e.at(0).mean_rpm, ft = e.at(1).mean_rpm;
+    const double gain = mb > 0.5 ? 100.0 * (ft / mb - 1.0) : 0.0;
+    gains.push_back(gain);
+    wins += ft > mb ? 1 : 0;
+    std::printf("%-6s %-10s %6.1f+-%4.1f %6.1f+-%4.1f %+6.1f%%  %-24s %5zu %5.1f\n", spec.c_str(),
+                rig.value()->cyclist().truth().name.c_str(), mb, e[0].sd_rpm, ft, e[1].sd_rpm, gain,
+                windows(r->fine_tuned.pattern).c_str(), r->transitions.size(), r->timings.total_s);
+    std::fflush(stdout);
+    table.push_back({{"rider", spec},
+                     {"description", r->rig},
+                     {"model_based_rpm", mb},
+                     {"model_based_sd_rpm", e[0].sd_rpm},
+                     {"fine_tuned_rpm", ft},
+                     {"fine_tuned_sd_rpm", e[1].sd_rpm},
+                     {"gain_percent", gain},
+                     {"fine_tuned", nlohmann::ordered_json::parse(toJson(r->fine_tuned.pattern))},
+                     {"transitions", r->transitions.size()},
+                     {"timings_s",
+                      {{"sessions", r->timings.sessions_s},
+                       {"finetune", r->timings.finetune_s},
+                       {"evaluation", r->timings.evaluation_s}}}});
+  }
+  double mean_gain = 0.0;
+  for (double g : gains) mean_gain += g / static_cast<double>(gains.size());
+  std::printf("fine-tuned wins on %d of %zu riders; gain mean %+.1f %%, median %+.1f %%\n", wins,
+              gains.size(), mean_gain, median(gains));
+  if (parser.isSet(out_opt)) {
+    nlohmann::ordered_json j;
+    j["format"] = "fescycle.sim-to-real/1";
+    j["setup"] = setup->name;
+    j["model_based"] = nlohmann::ordered_json::parse(toJson(trained.extracted.pattern));
+    j["riders"] = table;
+    j["wins"] = wins;
+    j["mean_gain_percent"] = mean_gain;
+    const std::string error =
+        writeTextFileAtomically(parser.value(out_opt).toStdString(), j.dump(2) + "\n");
+    if (!error.empty()) {
+      std::cerr << "fescycle study sim-to-real: " << error << "\n";
+      return kExitFailure;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace fes::app

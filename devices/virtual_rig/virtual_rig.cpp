@@ -1,0 +1,51 @@
+#include "virtual_rig/virtual_rig.h"
+
+namespace fes::devices {
+
+Result<std::unique_ptr<VirtualRig>> VirtualRig::create(const Setup& measured,
+                                                       const std::string& spec,
+                                                       const session::StimulationSettings& settings,
+                                                       const SafetyLimits& limits) {
+  auto truth = parseRiderSpec(spec);
+  if (!truth) return Error{truth.error()};
+  auto cyclist = VirtualCyclist::create(measured, truth.value(), settings);
+  if (!cyclist) return Error{cyclist.error()};
+  std::unique_ptr<VirtualRig> rig(new VirtualRig());
+  rig->cyclist_ = std::move(cyclist).value();
+  auto safety =
+      SafetyLayer::create(rig->cyclist_->device(), *rig->cyclist_, *rig->cyclist_, limits);
+  if (!safety) return Error{safety.error()};
+  rig->safety_ = std::move(safety).value();
+  rig->spec_ = spec;
+  return rig;
+}
+
+session::RigPorts VirtualRig::ports() {
+  return {cyclist_.get(), safety_.get(), cyclist_.get(), cyclist_.get()};
+}
+
+void VirtualRig::rest(double seconds) {
+  safety_->stopAll();
+  cyclist_->rest(seconds);
+}
+
+void VirtualRig::prepareSession(double start_crank_deg) {
+  cyclist_->startSession(start_crank_deg);
+  // the session clock restarted: the layer's time base (ramps, stall timer) with it
+  safety_->reset();
+}
+
+bool VirtualRig::clearSafetyStop() {
+  // a pressed emergency stop is the user's to clear, never the method's, and a lost
+  // device stays lost; a stall or a stale sensor ends only that session
+  const SafetyFault fault = safety_->fault();
+  if (fault == SafetyFault::emergency_stop || fault == SafetyFault::lost_device) return false;
+  safety_->reset();
+  return true;
+}
+
+std::string VirtualRig::describe() const {
+  return "virtual cyclist '" + cyclist_->truth().name + "' (" + spec_ + ")";
+}
+
+}  // namespace fes::devices

@@ -1,0 +1,40 @@
+#pragma once
+// The virtual cyclist as a rig a method can run sessions on: the cyclist's sensor,
+// clock and assist, and its stimulator behind the safety layer. The raw simulated
+// stimulator never leaves this class, so every stimulation goes through the layer.
+#include <memory>
+#include <string>
+
+#include "core/result.h"
+#include "safety/safety_layer.h"
+#include "session/rig_ports.h"
+#include "virtual_cyclist/virtual_cyclist.h"
+
+namespace fes::devices {
+
+class VirtualRig final : public session::SessionRig {
+ public:
+  // `spec`: a profile name or a seed (parseRiderSpec); errors name the allowed values.
+  static Result<std::unique_ptr<VirtualRig>> create(const Setup& measured, const std::string& spec,
+                                                    const session::StimulationSettings& settings,
+                                                    const SafetyLimits& limits = {});
+
+  session::RigPorts ports() override;
+  void rest(double seconds) override;
+  void prepareSession(double start_crank_deg) override;
+  bool clearSafetyStop() override;
+  std::string describe() const override;
+
+  SafetyLayer& safety() { return *safety_; }
+  // the rider's hidden truth, for tests and the study's report only
+  const VirtualCyclist& cyclist() const { return *cyclist_; }
+  VirtualCyclist& cyclist() { return *cyclist_; }
+
+ private:
+  VirtualRig() = default;
+  std::unique_ptr<VirtualCyclist> cyclist_;
+  std::unique_ptr<SafetyLayer> safety_;
+  std::string spec_;
+};
+
+}  // namespace fes::devices

@@ -1,0 +1,252 @@
+#include "pipeline/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "rl/pattern_extraction.h"
+#include "rl/sac.h"
+
+namespace fes::pipeline {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+bool cancelled(const PipelineOptions& o) { return o.cancel && o.cancel->load(); }
+
+void report(const PipelineOptions& o, Stage stage, double fraction, const std::string& message) {
+  if (o.progress) o.progress(stage, fraction, message);
+}
+
+// One session on the rig: rest, park the crank, ride. A safety stop is recorded and
+// cleared for the next session if the rig allows it; otherwise the method ends.
+Result<session::Recording> ride(session::SessionRig& rig, const Pattern& pattern,
+                                const std::string& name, double rest_s, double start_deg,
+                                const session::StimulationSettings& settings,
+                                const session::SessionOptions& session_options) {
+  rig.rest(rest_s);
+  rig.prepareSession(start_deg);
+  session::RigPorts ports = rig.ports();
+  session::Recording rec = session::runSession(pattern, name, settings, session_options, ports);
+  if (rec.stopped_by_safety && !rig.clearSafetyStop()) {
+    return Error{name + ": stopped by the safety layer (" + rec.stop_reason +
+                 ") and the stop cannot be cleared; the method ends here"};
+  }
+  return rec;
+}
+
+// The rider's steady cadence in the sessions: the median of every sample after the first
+// half of its session, over the sessions the safety layer did not stop.
+double riderCadence(const std::vector<SessionResult>& sessions) {
+  std::vector<double> rpm;
+  for (const SessionResult& s : sessions) {
+    if (s.recording.stopped_by_safety) continue;
+    for (const auto& sample : s.recording.samples) {
+      if (sample.time_s >= 0.5 * s.plan.seconds) rpm.push_back(sample.cadence_rpm);
+    }
+  }
+  if (rpm.empty()) return 0.0;
+  std::nth_element(rpm.begin(), rpm.begin() + static_cast<long>(rpm.size() / 2), rpm.end());
+  return rpm[rpm.size() / 2];
+}
+
+}  // namespace
+
+const char* toString(Stage stage) {
+  switch (stage) {
+    case Stage::model:
+      return "model";
+    case Stage::training:
+      return "training";
+    case Stage::sessions:
+      return "sessions";
+    case Stage::finetuning:
+      return "fine-tuning";
+    case Stage::evaluation:
+      return "evaluation";
+    case Stage::done:
+      return "done";
+  }
+  return "?";
+}
+
+void cadenceStatistics(const session::Recording& recording, double from_s, double* mean_rpm,
+                       double* sd_rpm) {
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (const auto& s : recording.samples) {
+    if (s.time_s + 1e-9 < from_s) continue;
+    sum += s.cadence_rpm;
+    sum2 += s.cadence_rpm * s.cadence_rpm;
+    ++n;
+  }
+  *mean_rpm = n > 0 ? sum / n : 0.0;
+  *sd_rpm = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
+}
+
+Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRig& rig,
+                                   const PipelineOptions& options) {
+  if (options.muscles != 2 && options.muscles != 3) {
+    return Error{"pipeline: muscles must be 2 or 3, got " + std::to_string(options.muscles)};
+  }
+  if (!(options.evaluation_s >= 5.0 && options.evaluation_s <= 600.0)) {
+    return Error{"pipeline: evaluation_s must be in [5, 600] s"};
+  }
+  const auto total_t0 = Clock::now();
+  PipelineResult out;
+  out.rig = rig.describe();
+
+  // 1. model-based pattern
+  auto t0 = Clock::now();
+  rl::TrainingOptions training = options.training;
+  training.muscles = options.muscles;
+  training.beta = options.beta;
+  training.seed = options.seed;
+  training.cancel = options.cancel;
+  training.progress = [&](int episode, int max_episodes, double, double best, double) {
+    report(options, Stage::training, static_cast<double>(episode) / max_episodes,
+           "episode " + std::to_string(episode) + ", best test return " +
+               std::to_string(static_cast<int>(std::lround(best))));
+  };
+  out.training = rl::trainModelBasedPattern(model, training);
+  out.timings.train_s = secondsSince(t0);
+  if (out.training.cancelled || cancelled(options)) {
+    out.cancelled = true;
+    return out;
+  }
+  report(options, Stage::training, 1.0, "model-based pattern learned");
+  auto rest = runRiderStages(model, rig, options, std::move(out.training));
+  if (!rest) return rest;
+  PipelineResult done = std::move(rest).value();
+  done.timings.train_s = out.timings.train_s;
+  done.timings.total_s = secondsSince(total_t0);
+  return done;
+}
+
+Result<PipelineResult> runRiderStages(const CyclingModel& model, session::SessionRig& rig,
+                                      const PipelineOptions& options, rl::TrainingResult training) {
+  if (training.extracted.pattern.muscles.empty()) {
+    return Error{
+        "pipeline: the learned policy never stimulates above the threshold, so there "
+        "is no model-based pattern (try more episodes or a smaller beta)"};
+  }
+  const auto total_t0 = Clock::now();
+  PipelineResult out;
+  out.rig = rig.describe();
+  out.training = std::move(training);
+  out.model_based = out.training.extracted.pattern;
+  out.model_based.name = "model-based";
+  auto t0 = Clock::now();
+  // 2. ten sessions
+  t0 = Clock::now();
+  session::SessionPlanOptions plan_options = options.plan;
+  const auto plan = session::planSessions(out.model_based, plan_options);
+  if (!plan) return Error{plan.error()};
+  session::TransitionOptions to = options.transitions;
+  to.muscles = options.muscles;
+  to.beta = options.beta;
+  for (const session::PlannedSession& planned : plan.value()) {
+    if (cancelled(options)) {
+      out.cancelled = true;
+      return out;
+    }
+    session::SessionOptions so = options.session;
+    so.seconds = planned.seconds;
+    so.cancel = options.cancel;
+    const std::string name =
+        "session " + std::to_string(planned.ordinal) + ": " + planned.adjustment.name;
+    auto rec = ride(rig, planned.pattern, name, planned.rest_before_s, planned.start_crank_deg,
+                    options.stimulation, so);
+    if (!rec) return Error{rec.error()};
+    SessionResult s;
+    s.plan = planned;
+    s.recording = std::move(rec).value();
+    cadenceStatistics(s.recording, 0.5 * planned.seconds, &s.mean_rpm, &s.sd_rpm);
+    const auto converted = session::toTransitions(s.recording, to);
+    s.transitions = static_cast<int>(converted.transitions.size());
+    out.transitions.insert(out.transitions.end(), converted.transitions.begin(),
+                           converted.transitions.end());
+    report(options, Stage::sessions, planned.ordinal / static_cast<double>(plan->size()),
+           name + ": " + std::to_string(static_cast<int>(std::lround(s.mean_rpm))) + " RPM");
+    out.sessions.push_back(std::move(s));
+  }
+  out.timings.sessions_s = secondsSince(t0);
+  if (out.transitions.empty()) {
+    return Error{"pipeline: the sessions gave no usable transitions (all discarded or stopped)"};
+  }
+
+  // 3. offline fine-tuning from the model-based agent, then the same extraction
+  t0 = Clock::now();
+  rl::OfflineFineTuneOptions ft = options.finetune;
+  ft.seed = options.seed;
+  ft.cancel = options.cancel;
+  ft.progress = [&](int step, int steps, const rl::OfflineStepStats&) {
+    report(options, Stage::finetuning, static_cast<double>(step) / steps,
+           "gradient step " + std::to_string(step) + " of " + std::to_string(steps));
+  };
+  const int state_dim = 3 + options.muscles;
+  auto tuned =
+      rl::fineTuneOffline(out.training.agent, out.transitions, state_dim, options.muscles, ft);
+  if (!tuned) return Error{"pipeline: fine-tuning: " + tuned.error()};
+  out.finetune = std::move(tuned).value();
+  if (out.finetune.cancelled || cancelled(options)) {
+    out.cancelled = true;
+    return out;
+  }
+  rl::CyclingEnvConfig env_config;
+  env_config.muscles = options.muscles;
+  env_config.beta = options.beta;
+  // the fine-tuned policy knows the rider's states, not the model's: extract it along a
+  // steady ride at the rider's own cadence (pattern_extraction.h)
+  auto agent = rl::SacAgent::deserialize(out.finetune.agent);
+  if (!agent) return Error{"pipeline: fine-tuned agent: " + agent.error()};
+  std::mt19937_64 unused(0);
+  const rl::SacAgent& a = agent.value();
+  const rl::Policy policy = [&](const float* state, float* action) {
+    a.act(state, action, true, unused);
+  };
+  out.fine_tuned = rl::extractPatternAtCadence(
+      policy, options.muscles, riderCadence(out.sessions) * std::numbers::pi / 30.0);
+  out.fine_tuned.pattern.name = "fine-tuned";
+  out.timings.finetune_s = secondsSince(t0);
+  report(options, Stage::finetuning, 1.0, "fine-tuned pattern extracted");
+
+  // 4. 30-s evaluations on an equally rested rider
+  t0 = Clock::now();
+  std::vector<std::pair<std::string, Pattern>> candidates = {
+      {"model_based", out.model_based}, {"fine_tuned", out.fine_tuned.pattern}};
+  if (options.emg_pattern) candidates.emplace_back("emg", *options.emg_pattern);
+  session::SessionOptions eo = options.session;
+  eo.seconds = options.evaluation_s;
+  eo.cancel = options.cancel;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (cancelled(options)) {
+      out.cancelled = true;
+      return out;
+    }
+    Evaluation e;
+    e.label = candidates[k].first;
+    e.pattern = candidates[k].second;
+    auto rec = ride(rig, e.pattern, "evaluation: " + e.label, options.evaluation_rest_s,
+                    options.evaluation_start_crank_deg, options.stimulation, eo);
+    if (!rec) return Error{rec.error()};
+    e.recording = std::move(rec).value();
+    cadenceStatistics(e.recording, 5.0, &e.mean_rpm, &e.sd_rpm);
+    report(options, Stage::evaluation,
+           static_cast<double>(k + 1) / static_cast<double>(candidates.size()),
+           e.label + ": " + std::to_string(e.mean_rpm) + " RPM");
+    out.evaluations.push_back(std::move(e));
+  }
+  out.timings.evaluation_s = secondsSince(t0);
+  out.timings.total_s = secondsSince(total_t0);
+  report(options, Stage::done, 1.0, "done");
+  return out;
+}
+
+}  // namespace fes::pipeline

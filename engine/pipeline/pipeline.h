@@ -1,0 +1,97 @@
+#pragma once
+// The whole method, as the wizard and `fescycle --headless` run it (DESIGN.md, "The
+// method"): customised model -> SAC -> model-based pattern -> ten sessions on the rig
+// -> transitions -> offline CQL -> fine-tuned pattern -> 30-s evaluations. Runs on the
+// calling thread, reports progress and honours cancellation. Writes no files: see
+// pipeline_output.h for the report, recordings, plots and database.
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "model/cycling_model.h"
+#include "rl/offline_finetune.h"
+#include "rl/trainer.h"
+#include "session/recording.h"
+#include "session/rig_ports.h"
+#include "session/session_plan.h"
+#include "session/session_runner.h"
+#include "session/transitions.h"
+
+namespace fes::pipeline {
+
+enum class Stage { model, training, sessions, finetuning, evaluation, done };
+const char* toString(Stage stage);
+
+struct PipelineOptions {
+  int muscles = 2;
+  double beta = 1.0;
+  std::uint64_t seed = 1;
+  rl::TrainingOptions training;  // muscles, beta, seed are set from the fields above
+  session::SessionPlanOptions plan;
+  session::SessionOptions session;  // seconds come from the plan
+  session::TransitionOptions transitions;
+  rl::OfflineFineTuneOptions finetune;
+  session::StimulationSettings stimulation;
+  double evaluation_s = 30.0;
+  // Rest before each evaluation. Long enough for the rider's fatigue to recover (T_rec
+  // ~50 s: 300 s leaves < 1 %), so the patterns are compared on an equally fresh rider.
+  double evaluation_rest_s = 300.0;
+  double evaluation_start_crank_deg = 0.0;
+  std::optional<Pattern> emg_pattern;  // evaluated too when given
+  // stage, fraction of that stage done [0, 1], a short message
+  std::function<void(Stage, double, const std::string&)> progress;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct SessionResult {
+  session::PlannedSession plan;
+  session::Recording recording;
+  double mean_rpm = 0.0;  // over the last half of the session
+  double sd_rpm = 0.0;
+  int transitions = 0;  // kept from this session
+};
+
+struct Evaluation {
+  std::string label;  // "model_based", "fine_tuned", "emg"
+  Pattern pattern;
+  session::Recording recording;
+  double mean_rpm = 0.0;  // after the first 5 s (start-up)
+  double sd_rpm = 0.0;
+};
+
+struct PipelineTimings {
+  double model_s = 0.0, train_s = 0.0, sessions_s = 0.0, finetune_s = 0.0, evaluation_s = 0.0,
+         total_s = 0.0;
+};
+
+struct PipelineResult {
+  std::string rig;  // SessionRig::describe()
+  rl::TrainingResult training;
+  Pattern model_based;
+  std::vector<SessionResult> sessions;
+  std::vector<rl::LegTransition> transitions;
+  rl::OfflineFineTuneResult finetune;
+  rl::ExtractedPattern fine_tuned;
+  std::vector<Evaluation> evaluations;  // model_based, fine_tuned, then emg when given
+  PipelineTimings timings;
+  bool cancelled = false;
+};
+
+// Mean and sample sd of cadence over the samples with time >= from_s.
+void cadenceStatistics(const session::Recording& recording, double from_s, double* mean_rpm,
+                       double* sd_rpm);
+
+// Errors (invalid options, a safety stop that cannot be cleared) are values; the rig is
+// left with the stimulator stopped.
+Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRig& rig,
+                                   const PipelineOptions& options);
+// Everything after training, from a given model-based training result (what a study of
+// many riders with the same model shares); timings.train_s stays 0.
+Result<PipelineResult> runRiderStages(const CyclingModel& model, session::SessionRig& rig,
+                                      const PipelineOptions& options,
+                                      rl::TrainingResult training);
+
+}  // namespace fes::pipeline

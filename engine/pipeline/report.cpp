@@ -1,0 +1,114 @@
+#include "pipeline/report.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace fes::pipeline {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json patternJson(const Pattern& p) { return Json::parse(toJson(p)); }
+
+// JSON has no NaN/inf; a non-finite number would be a bug, so it is reported as null.
+Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json evaluationJson(const Evaluation& e) {
+  return {
+      {"pattern", patternJson(e.pattern)},
+      {"mean_rpm", number(e.mean_rpm)},
+      {"sd_rpm", number(e.sd_rpm)},
+      {"seconds", number(e.recording.samples.empty() ? 0.0 : e.recording.samples.back().time_s)},
+      {"stopped_by_safety", e.recording.stopped_by_safety}};
+}
+
+}  // namespace
+
+std::string reportJson(const PipelineResult& r, const ReportContext& c) {
+  Json j;
+  j["format"] = kReportFormat;
+  j["fescycle_version"] = c.version;
+  j["setup"] = {{"name", c.setup.name}, {"source", c.setup_source}};
+  j["rider"] = {{"spec", c.rider_spec}, {"description", r.rig}};
+  j["settings"] = {{"muscles", c.options.muscles},
+                   {"beta", c.options.beta},
+                   {"seed", c.options.seed},
+                   {"sessions", c.options.plan.sessions},
+                   {"session_s", c.options.plan.seconds},
+                   {"rest_between_sessions_s", c.options.plan.rest_s},
+                   {"assisted_start", c.options.session.assisted_start},
+                   {"evaluation_s", c.options.evaluation_s},
+                   {"evaluation_rest_s", c.options.evaluation_rest_s},
+                   {"finetune_steps", c.options.finetune.gradient_steps},
+                   {"cql_weight", c.options.finetune.cql.weight}};
+  const Evaluation* model_based = nullptr;
+  const Evaluation* fine_tuned = nullptr;
+  const Evaluation* emg = nullptr;
+  for (const Evaluation& e : r.evaluations) {
+    if (e.label == "model_based") model_based = &e;
+    if (e.label == "fine_tuned") fine_tuned = &e;
+    if (e.label == "emg") emg = &e;
+  }
+  Json mb = model_based ? evaluationJson(*model_based) : Json::object();
+  if (!model_based) mb["pattern"] = patternJson(r.model_based);
+  mb["on_model"] = {{"mean_rpm", number(r.training.selected_score.mean_rpm)},
+                    {"starts_cycling", r.training.selected_score.rides_cycling},
+                    {"starts", r.training.selected_score.rides}};
+  j["model_based"] = mb;
+  Json ft = fine_tuned ? evaluationJson(*fine_tuned) : Json::object();
+  if (!fine_tuned) ft["pattern"] = patternJson(r.fine_tuned.pattern);
+  if (model_based && fine_tuned && model_based->mean_rpm > 0.0) {
+    ft["gain_percent"] = number(100.0 * (fine_tuned->mean_rpm / model_based->mean_rpm - 1.0));
+  }
+  ft["extraction_steady"] = r.fine_tuned.steady;
+  j["fine_tuned"] = ft;
+  if (emg) j["emg"] = evaluationJson(*emg);
+  j["training"] = {{"episodes", r.training.episodes},
+                   {"plateau_episode", r.training.plateau_episode},
+                   {"selected_episode", r.training.selected_episode},
+                   {"test_episodes", r.training.test_episodes},
+                   {"test_returns", r.training.test_returns},
+                   {"episode_returns", r.training.episode_returns}};
+  Json sessions = Json::array();
+  for (size_t k = 0; k < r.sessions.size(); ++k) {
+    const SessionResult& s = r.sessions[k];
+    Json sj = {{"ordinal", s.plan.ordinal},
+               {"adjustment", s.plan.adjustment.name},
+               {"pattern", patternJson(s.plan.pattern)},
+               {"start_crank_deg", number(s.plan.start_crank_deg)},
+               {"rest_before_s", number(s.plan.rest_before_s)},
+               {"mean_rpm", number(s.mean_rpm)},
+               {"sd_rpm", number(s.sd_rpm)},
+               {"samples", s.recording.samples.size()},
+               {"transitions", s.transitions},
+               {"stopped_by_safety", s.recording.stopped_by_safety}};
+    if (s.recording.stopped_by_safety) sj["stop_reason"] = s.recording.stop_reason;
+    if (k < c.session_recordings.size()) sj["recording"] = c.session_recordings[k];
+    sessions.push_back(sj);
+  }
+  j["sessions"] = sessions;
+  j["transitions"] = r.transitions.size();
+  Json finetune = {{"steps", r.finetune.steps}, {"wall_s", number(r.finetune.wall_s)}};
+  if (!r.finetune.stats.empty()) {
+    const rl::OfflineStepStats& last = r.finetune.stats.back();
+    finetune["final"] = {{"critic_loss", number(last.critic_loss)},
+                         {"q_data", number(last.q_data)},
+                         {"q_uniform", number(last.q_uniform)},
+                         {"q_policy", number(last.q_policy)},
+                         {"conservative_gap", number(last.gap)}};
+  }
+  j["finetune"] = finetune;
+  j["timings_s"] = {{"model", number(c.model_build_s)},
+                    {"train", number(r.timings.train_s)},
+                    {"sessions", number(r.timings.sessions_s)},
+                    {"finetune", number(r.timings.finetune_s)},
+                    {"evaluation", number(r.timings.evaluation_s)},
+                    {"total", number(r.timings.total_s + c.model_build_s)}};
+  Json files = Json::object();
+  for (const auto& [role, path] : c.files) files[role] = path;
+  j["files"] = files;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace fes::pipeline

@@ -1,0 +1,142 @@
+#include "rl/offline_finetune.h"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "rl/replay_buffer.h"
+
+namespace fes::rl {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// the minibatch stream differs from the agent's streams for the same seed
+constexpr std::uint64_t kBatchSeedSalt = 0x94d049bb133111ebull;
+
+std::string checkTransitions(const std::vector<LegTransition>& transitions, int state_dim,
+                             int action_dim) {
+  if (transitions.empty()) return "fineTuneOffline: no transitions (the sessions gave no data)";
+  for (std::size_t k = 0; k < transitions.size(); ++k) {
+    const LegTransition& t = transitions[k];
+    bool finite = std::isfinite(t.reward);
+    for (int i = 0; i < state_dim; ++i) {
+      finite = finite && std::isfinite(t.state.values[i]) && std::isfinite(t.next_state.values[i]);
+    }
+    for (int i = 0; i < action_dim; ++i) finite = finite && std::isfinite(t.action[i]);
+    if (!finite) {
+      return "fineTuneOffline: transition " + std::to_string(k) + " holds a non-finite value";
+    }
+  }
+  return {};
+}
+
+void accumulate(OfflineStepStats& sum, const UpdateStats& sac, const CqlStats& cql) {
+  sum.critic_loss += sac.critic_loss;
+  sum.actor_loss += sac.actor_loss;
+  sum.alpha += sac.alpha;
+  sum.q_data += cql.q_data;
+  sum.q_uniform += cql.q_uniform;
+  sum.q_policy += cql.q_policy;
+  sum.gap += 0.5 * (cql.gap[0] + cql.gap[1]);
+}
+
+OfflineStepStats averaged(OfflineStepStats sum, int count, int step) {
+  const double inv = 1.0 / count;
+  for (double* v : {&sum.critic_loss, &sum.actor_loss, &sum.alpha, &sum.q_data, &sum.q_uniform,
+                    &sum.q_policy, &sum.gap}) {
+    *v *= inv;
+  }
+  sum.step = step;
+  return sum;
+}
+
+}  // namespace
+
+Result<OfflineFineTuneResult> fineTuneOffline(const std::string& sac_agent_blob,
+                                              const std::vector<LegTransition>& transitions,
+                                              int state_dim, int action_dim,
+                                              const OfflineFineTuneOptions& options) {
+  const auto t_start = Clock::now();
+  if (options.gradient_steps < 1 || options.gradient_steps > 10'000'000) {
+    return Error{"fineTuneOffline: gradient_steps = " + std::to_string(options.gradient_steps) +
+                 " is outside [1, 10000000]"};
+  }
+  if (options.stats_every < 1) {
+    return Error{"fineTuneOffline: stats_every = " + std::to_string(options.stats_every) +
+                 " must be at least 1"};
+  }
+  if (state_dim < 1 || state_dim > kMaxStateDim || action_dim < 1 || action_dim > kMaxMuscles) {
+    return Error{"fineTuneOffline: state_dim " + std::to_string(state_dim) + " / action_dim " +
+                 std::to_string(action_dim) + " outside [1, " + std::to_string(kMaxStateDim) +
+                 "] / [1, " + std::to_string(kMaxMuscles) + "]"};
+  }
+  CqlConfig cql = options.cql;
+  cql.seed = options.seed;
+  auto loaded = CqlAgent::fromSac(sac_agent_blob, cql);
+  if (!loaded) return Error{"fineTuneOffline: " + loaded.error()};
+  CqlAgent agent = std::move(loaded).value();
+  const SacConfig& config = agent.config();
+  if (config.state_dim != state_dim || config.action_dim != action_dim) {
+    return Error{"fineTuneOffline: the transitions have state_dim " + std::to_string(state_dim) +
+                 " and action_dim " + std::to_string(action_dim) + ", the agent " +
+                 std::to_string(config.state_dim) + " and " + std::to_string(config.action_dim)};
+  }
+  if (const std::string problem = checkTransitions(transitions, state_dim, action_dim);
+      !problem.empty()) {
+    return Error{problem};
+  }
+  // the session data as a replay buffer; the 5-s windows end by time limit, not in a
+  // terminal state, so done = 0 everywhere, as in training
+  ReplayBuffer data(static_cast<Eigen::Index>(transitions.size()), state_dim, action_dim);
+  for (const LegTransition& t : transitions) {
+    data.add(t.state.values.data(), t.action.data(), t.reward, t.next_state.values.data(), false);
+  }
+
+  OfflineFineTuneResult result;
+  std::mt19937_64 batch_rng(options.seed ^ kBatchSeedSalt);
+  OfflineStepStats block;
+  int in_block = 0;
+  for (int step = 1; step <= options.gradient_steps; ++step) {
+    if (options.cancel != nullptr && options.cancel->load()) {
+      result.cancelled = true;
+      break;
+    }
+    const UpdateStats stats = agent.update(data, batch_rng);
+    accumulate(block, stats, agent.lastCqlStats());
+    result.steps = step;
+    if (++in_block == options.stats_every || step == options.gradient_steps) {
+      result.stats.push_back(averaged(block, in_block, step));
+      block = OfflineStepStats{};
+      in_block = 0;
+      if (options.progress) options.progress(step, options.gradient_steps, result.stats.back());
+    }
+  }
+  if (in_block > 0) result.stats.push_back(averaged(block, in_block, result.steps));
+  result.agent = agent.sacBlob();
+  result.cql_agent = agent.serialize();
+  result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return result;
+}
+
+Result<ExtractedPattern> fineTunedPattern(std::string_view agent_blob, const CyclingModel& model,
+                                          const CyclingEnvConfig& env_config,
+                                          const ExtractionOptions& options) {
+  auto loaded = SacAgent::deserialize(agent_blob);
+  if (!loaded) return Error{"fine-tuned agent: " + loaded.error()};
+  const SacAgent agent = std::move(loaded).value();
+  if (agent.config().action_dim != env_config.muscles ||
+      agent.config().state_dim != 3 + env_config.muscles) {
+    return Error{"fine-tuned agent: drives " + std::to_string(agent.config().action_dim) +
+                 " muscles, the environment " + std::to_string(env_config.muscles)};
+  }
+  std::mt19937_64 unused(0);  // deterministic actions draw nothing
+  const Policy policy = [&](const float* state, float* action) {
+    agent.act(state, action, true, unused);
+  };
+  ExtractedPattern extracted = extractPattern(model, env_config, policy, options);
+  extracted.pattern.name = "fine-tuned";
+  return extracted;
+}
+
+}  // namespace fes::rl

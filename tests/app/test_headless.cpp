@@ -1,0 +1,207 @@
+// `fescycle --headless` end to end on a reduced budget (issue: acceptance 4): the report's
+// structure, every number finite and plausible, the files and the database, determinism,
+// and invalid input (exit 2, nothing written).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "store/store.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code;
+  std::string out, err;
+};
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("fescycle_headless_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+CliRun run(const std::string& args) {
+  const std::string out = scratch("stdout.txt").string(), err = scratch("stderr.txt").string();
+  const std::string cmd = std::string(FES_BIN) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+// Every number anywhere in the document is finite (JSON cannot hold NaN; the report
+// writes null for a non-finite value, which is a bug here).
+void expectAllNumbersFinite(const nlohmann::json& j, const std::string& where) {
+  if (j.is_null()) ADD_FAILURE() << "null (non-finite number?) at " << where;
+  if (j.is_number_float()) {
+    EXPECT_TRUE(std::isfinite(j.get<double>())) << where;
+  }
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      expectAllNumbersFinite(it.value(), where + "." + it.key());
+  }
+  if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i)
+      expectAllNumbersFinite(j[i], where + "[" + std::to_string(i) + "]");
+  }
+}
+
+const char* kReduced = " --max-episodes 80 --finetune-steps 200 --evaluation-seconds 10 --no-png";
+
+class Headless : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = new fs::path(scratch("run1"));
+    fs::remove_all(*out_);
+    result_ = new CliRun(run("--headless --seed 3 --cyclist typical" + std::string(kReduced) +
+                             " --out " + out_->string()));
+  }
+  static void TearDownTestSuite() {
+    delete out_;
+    delete result_;
+  }
+  static fs::path* out_;
+  static CliRun* result_;
+};
+fs::path* Headless::out_ = nullptr;
+CliRun* Headless::result_ = nullptr;
+
+TEST_F(Headless, ReportHasTheDocumentedStructureAndPlausibleNumbers) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  EXPECT_NE(result_->err.find("training"), std::string::npos) << "progress on stderr";
+  const auto j = readJson(*out_ / "report.json");
+  EXPECT_EQ(j["format"], "fescycle.report/1");
+  expectAllNumbersFinite(j, "report");
+  for (const char* key : {"model_based", "fine_tuned"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j[key]["pattern"]["format"], "fescycle.pattern/1") << key;
+    const double rpm = j[key]["mean_rpm"].get<double>();
+    EXPECT_GE(rpm, 0.0) << key;
+    EXPECT_LT(rpm, 150.0) << key;  // a trike pedalled by FES: far below 150 RPM
+    EXPECT_GE(j[key]["sd_rpm"].get<double>(), 0.0) << key;
+  }
+  // the model-based pattern does pedal the typical rider
+  EXPECT_GT(j["model_based"]["mean_rpm"].get<double>(), 10.0);
+  ASSERT_EQ(j["sessions"].size(), 10u);
+  int transitions = 0, all_samples = 0, stopped = 0;
+  for (const auto& s : j["sessions"]) {
+    EXPECT_EQ(s["pattern"]["format"], "fescycle.pattern/1");
+    EXPECT_GE(s["mean_rpm"].get<double>(), -5.0);
+    EXPECT_LT(s["mean_rpm"].get<double>(), 150.0);
+    // 401 samples for 10 s, fewer when the safety layer stopped the session (a variant
+    // that stalls the rider); two transitions per 50-ms step either way
+    const int samples = s["samples"].get<int>();
+    EXPECT_TRUE(samples == 401 || (s["stopped_by_safety"].get<bool>() && samples < 401))
+        << s["ordinal"];
+    EXPECT_EQ(s["transitions"].get<int>(), 2 * ((samples - 1) / 2)) << s["ordinal"];
+    EXPECT_TRUE(fs::exists(*out_ / s["recording"].get<std::string>()));
+    transitions += s["transitions"].get<int>();
+    all_samples += samples;
+    stopped += s["stopped_by_safety"].get<bool>() ? 1 : 0;
+  }
+  EXPECT_EQ(j["sessions"][0]["adjustment"], "as learned");
+  EXPECT_EQ(j["sessions"][0]["pattern"]["muscles"], j["model_based"]["pattern"]["muscles"]);
+  EXPECT_EQ(j["transitions"].get<int>(), transitions);
+  EXPECT_EQ(transitions, 4000 - 2 * ((10 * 401 - all_samples + 1) / 2)) << "none lost";
+  EXPECT_GE(transitions, 3000) << "most sessions ride their 10 s";
+  EXPECT_LE(stopped, 2);
+  const auto& t = j["timings_s"];
+  for (const char* key : {"train", "sessions", "finetune", "total"}) {
+    ASSERT_TRUE(t.contains(key)) << key;
+    EXPECT_GT(t[key].get<double>(), 0.0) << key;
+  }
+  EXPECT_GE(t["total"].get<double>(),
+            t["train"].get<double>() + t["sessions"].get<double>() + t["finetune"].get<double>());
+  EXPECT_EQ(j["finetune"]["steps"].get<int>(), 200);
+  EXPECT_LE(j["training"]["episodes"].get<int>(), 80);
+}
+
+TEST_F(Headless, WritesPatternsRecordingsPlotsAndTheDatabase) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  for (const char* f :
+       {"patterns/model_based.json", "patterns/fine_tuned.json", "patterns/session_01.json",
+        "patterns/session_10.json", "recordings/session_01.csv",
+        "recordings/evaluation_model_based.csv", "recordings/evaluation_fine_tuned.csv",
+        "plots/learning_curve.svg", "plots/patterns.svg", "plots/session_cadence.svg",
+        "plots/evaluation_cadence.svg", "fescycle.db"}) {
+    EXPECT_TRUE(fs::exists(*out_ / f)) << f;
+  }
+  // a recording: header + 401 rows
+  std::ifstream csv(*out_ / "recordings/session_03.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 401);
+  // no staging folder left behind
+  for (const auto& e : fs::directory_iterator(out_->parent_path())) {
+    EXPECT_EQ(e.path().filename().string().find(".run1.partial"), std::string::npos);
+  }
+  auto db = fes::store::Store::open((*out_ / "fescycle.db").string());
+  ASSERT_TRUE(db) << db.error();
+  EXPECT_EQ(db->countRows("sessions").value(), 12);  // ten sessions + two evaluations
+  const auto j = readJson(*out_ / "report.json");
+  int samples = 0;
+  for (const auto& s : j["sessions"]) samples += s["samples"].get<int>();
+  EXPECT_EQ(db->countRows("transitions").value(), j["transitions"].get<int>());
+  EXPECT_EQ(db->countRows("session_samples").value(), samples + 2 * 401);  // + evaluations
+  EXPECT_EQ(db->countRows("evaluations").value(), 2);
+  EXPECT_EQ(db->countRows("training_runs").value(), 2);  // SAC, then CQL
+  EXPECT_EQ(db->journalMode().value(), "wal");
+}
+
+TEST_F(Headless, SameSeedGivesTheSameResult) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path again = scratch("run2");
+  fs::remove_all(again);
+  const CliRun r = run("--headless --seed 3 --cyclist typical" + std::string(kReduced) + " --out " +
+                       again.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto a = readJson(*out_ / "report.json"), b = readJson(again / "report.json");
+  // wall-clock timings differ between runs; everything else must not
+  for (nlohmann::json* j : {&a, &b}) {
+    j->erase("timings_s");
+    (*j)["finetune"].erase("wall_s");
+  }
+  EXPECT_EQ(a, b);
+}
+
+TEST(HeadlessInput, InvalidArgumentsExitWithTwoAndWriteNothing) {
+  const fs::path out = scratch("bad");
+  fs::remove_all(out);
+  const std::string o = " --out " + out.string();
+  CliRun r = run("--headless --cyclist nobody" + o);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--cyclist"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("typical"), std::string::npos) << "lists the allowed profiles: " << r.err;
+  EXPECT_EQ(run("--headless --muscles 4" + o).exit_code, 2);
+  EXPECT_EQ(run("--headless --seed -1" + o).exit_code, 2);
+  EXPECT_EQ(run("--headless --finetune-steps 5" + o).exit_code, 2);
+  EXPECT_EQ(run("--headless --evaluation-seconds 1000" + o).exit_code, 2);
+  r = run("--headless --setup /nonexistent/setup.json" + o);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/nonexistent/setup.json"), std::string::npos) << r.err;
+  r = run("--headless --emg " + std::string(FES_RESOURCES_DIR) + "/setups/default.json" + o);
+  EXPECT_EQ(r.exit_code, 2) << "a setup file is not an EMG recording";
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
