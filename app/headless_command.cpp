@@ -62,6 +62,9 @@ int runHeadlessCommand(const QStringList& arguments) {
                                           "W", QString::number(rl::CqlConfig{}.weight));
   const QCommandLineOption evaluation_opt("evaluation-seconds",
                                           "Length of each evaluation, 5-600 s.", "S", "30");
+  const QCommandLineOption discard_opt(
+      "discard-start-up",
+      "Leave the start-up samples (before the first revolution) out of the fine-tuning data.");
   const QCommandLineOption svg_only_opt("no-png", "Write the plots as SVG only.");
   const QCommandLineOption emg_opt("emg",
                                    "EMG recording (fescycle emg format): its pattern is "
@@ -125,6 +128,7 @@ int runHeadlessCommand(const QStringList& arguments) {
   options.evaluation_s = evaluation_s;
   options.finetune.cql.weight = cql_weight;
   options.session.assisted_start = parser.isSet(assist_opt);
+  options.transitions.discard_start_up = parser.isSet(discard_opt);
   if (parser.isSet(emg_opt)) {
     const auto recording = emg::loadEmgRecording(parser.value(emg_opt).toStdString());
     if (!recording) return invalid(recording.error());

@@ -65,15 +65,18 @@ void expectAllNumbersFinite(const nlohmann::json& j, const std::string& where) {
   }
 }
 
-const char* kReduced = " --max-episodes 80 --finetune-steps 200 --evaluation-seconds 10 --no-png";
+// a reduced budget, and the shipped example EMG recording so its pattern is evaluated too
+const std::string kReduced =
+    " --max-episodes 80 --finetune-steps 200 --evaluation-seconds 10 --no-png --emg " +
+    std::string(FES_RESOURCES_DIR) + "/emg/example_recording.csv";
 
 class Headless : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     out_ = new fs::path(scratch("run1"));
     fs::remove_all(*out_);
-    result_ = new CliRun(run("--headless --seed 3 --cyclist typical" + std::string(kReduced) +
-                             " --out " + out_->string()));
+    result_ = new CliRun(
+        run("--headless --seed 3 --cyclist typical" + kReduced + " --out " + out_->string()));
   }
   static void TearDownTestSuite() {
     delete out_;
@@ -91,7 +94,7 @@ TEST_F(Headless, ReportHasTheDocumentedStructureAndPlausibleNumbers) {
   const auto j = readJson(*out_ / "report.json");
   EXPECT_EQ(j["format"], "fescycle.report/1");
   expectAllNumbersFinite(j, "report");
-  for (const char* key : {"model_based", "fine_tuned"}) {
+  for (const char* key : {"model_based", "fine_tuned", "emg"}) {
     ASSERT_TRUE(j.contains(key)) << key;
     EXPECT_EQ(j[key]["pattern"]["format"], "fescycle.pattern/1") << key;
     const double rpm = j[key]["mean_rpm"].get<double>();
@@ -99,6 +102,9 @@ TEST_F(Headless, ReportHasTheDocumentedStructureAndPlausibleNumbers) {
     EXPECT_LT(rpm, 150.0) << key;  // a trike pedalled by FES: far below 150 RPM
     EXPECT_GE(j[key]["sd_rpm"].get<double>(), 0.0) << key;
   }
+  // the EMG pattern is the example recording's (resources/emg/README.md: Q 298.5-80.5)
+  EXPECT_NEAR(j["emg"]["pattern"]["muscles"][0]["on_deg"].get<double>(), 298.5, 1.0);
+  EXPECT_NEAR(j["emg"]["pattern"]["muscles"][0]["off_deg"].get<double>(), 80.5, 1.0);
   // the model-based pattern does pedal the typical rider
   EXPECT_GT(j["model_based"]["mean_rpm"].get<double>(), 10.0);
   ASSERT_EQ(j["sessions"].size(), 10u);
@@ -157,13 +163,13 @@ TEST_F(Headless, WritesPatternsRecordingsPlotsAndTheDatabase) {
   }
   auto db = fes::store::Store::open((*out_ / "fescycle.db").string());
   ASSERT_TRUE(db) << db.error();
-  EXPECT_EQ(db->countRows("sessions").value(), 12);  // ten sessions + two evaluations
+  EXPECT_EQ(db->countRows("sessions").value(), 13);  // ten sessions + three evaluations
   const auto j = readJson(*out_ / "report.json");
   int samples = 0;
   for (const auto& s : j["sessions"]) samples += s["samples"].get<int>();
   EXPECT_EQ(db->countRows("transitions").value(), j["transitions"].get<int>());
-  EXPECT_EQ(db->countRows("session_samples").value(), samples + 2 * 401);  // + evaluations
-  EXPECT_EQ(db->countRows("evaluations").value(), 2);
+  EXPECT_EQ(db->countRows("session_samples").value(), samples + 3 * 401);  // + evaluations
+  EXPECT_EQ(db->countRows("evaluations").value(), 3);
   EXPECT_EQ(db->countRows("training_runs").value(), 2);  // SAC, then CQL
   EXPECT_EQ(db->journalMode().value(), "wal");
 }
@@ -172,8 +178,8 @@ TEST_F(Headless, SameSeedGivesTheSameResult) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const fs::path again = scratch("run2");
   fs::remove_all(again);
-  const CliRun r = run("--headless --seed 3 --cyclist typical" + std::string(kReduced) + " --out " +
-                       again.string());
+  const CliRun r =
+      run("--headless --seed 3 --cyclist typical" + kReduced + " --out " + again.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto a = readJson(*out_ / "report.json"), b = readJson(again / "report.json");
   // wall-clock timings differ between runs; everything else must not
