@@ -18,6 +18,32 @@ QCommandLineOption patternOption() {
           QString::fromStdString(defaultPatternPath())};
 }
 
+QCommandLineOption musclesOption() {
+  return {"muscles", "2 (quadriceps, hamstrings) or 3 (+ gluteus maximus).", "N", "2"};
+}
+
+QCommandLineOption seedOption() { return {"seed", "Random seed, 0-2^53.", "N", "1"}; }
+
+std::string parseMuscles(const QString& text, int* muscles) {
+  bool ok = false;
+  const int n = text.toInt(&ok);
+  if (!ok || (n != 2 && n != 3)) {
+    return "--muscles = " + text.toStdString() + " is not allowed; use 2 or 3";
+  }
+  *muscles = n;
+  return {};
+}
+
+std::string parseSeed(const QString& text, std::uint64_t* seed) {
+  bool ok = false;
+  const qulonglong n = text.toULongLong(&ok);
+  if (!ok || n > (1ull << 53)) {
+    return "--seed = " + text.toStdString() + " is outside the allowed range [0, 2^53]";
+  }
+  *seed = n;
+  return {};
+}
+
 int reportInvalidInput(const char* command, const std::string& message) {
   std::cerr << "fescycle " << command << ": " << message << "\n";
   return kExitInvalidInput;

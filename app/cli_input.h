@@ -3,12 +3,21 @@
 // --pattern options with their defaults, bounded numbers, and the invalid-input exit.
 #include <QCommandLineOption>
 #include <QString>
+#include <cstdint>
 #include <string>
 
 namespace fes::app {
 
 QCommandLineOption setupOption();    // --setup FILE, default: the shipped default setup
 QCommandLineOption patternOption();  // --pattern FILE, default: the shipped default pattern
+
+QCommandLineOption musclesOption();  // --muscles N, default 2
+QCommandLineOption seedOption();     // --seed N, default 1
+
+// Empty when `text` is 2 or 3 (stored in *muscles), else the message naming the option.
+std::string parseMuscles(const QString& text, int* muscles);
+// Empty when `text` is a whole number in [0, 2^53] (stored in *seed), else the message.
+std::string parseSeed(const QString& text, std::uint64_t* seed);
 
 // Prints "fescycle <command>: <message>" on stderr and returns the invalid-input exit code.
 int reportInvalidInput(const char* command, const std::string& message);

@@ -11,6 +11,7 @@
 #include "emg/emg_pattern.h"
 #include "emg/emg_recording.h"
 #include "exit_codes.h"
+#include "pattern_text.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/pipeline_output.h"
 #include "png_export.h"
@@ -23,17 +24,6 @@ namespace {
 
 int invalid(const std::string& message) { return reportInvalidInput("--headless", message); }
 
-std::string windows(const Pattern& p) {
-  std::string out;
-  char text[96];
-  for (const auto& w : p.muscles) {
-    std::snprintf(text, sizeof text, "%s%s %.1f-%.1f deg", out.empty() ? "" : ", ",
-                  toString(w.muscle), w.on_deg, w.off_deg);
-    out += text;
-  }
-  return out.empty() ? "(no stimulation)" : out;
-}
-
 }  // namespace
 
 int runHeadlessCommand(const QStringList& arguments) {
@@ -43,9 +33,8 @@ int runHeadlessCommand(const QStringList& arguments) {
       "fine-tuning, 30-s evaluations; report, patterns, recordings, plots and database in DIR.");
   const QCommandLineOption headless_opt("headless", "Run without a display.");
   const QCommandLineOption setup_opt = setupOption();
-  const QCommandLineOption muscles_opt("muscles", "2 (quadriceps, hamstrings) or 3 (+ gluteus).",
-                                       "N", "2");
-  const QCommandLineOption seed_opt("seed", "Random seed, 0-2^53.", "N", "1");
+  const QCommandLineOption muscles_opt = musclesOption();
+  const QCommandLineOption seed_opt = seedOption();
   const QCommandLineOption beta_opt("beta", "Action penalty weight, 0-10.", "B", "1");
   const QCommandLineOption cyclist_opt(
       "cyclist", "Virtual cyclist: a profile (typical, weak, spastic, fatigable, model) or a seed.",
@@ -75,17 +64,10 @@ int runHeadlessCommand(const QStringList& arguments) {
                      cql_weight_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
 
-  bool ok = false;
-  const int muscles = parser.value(muscles_opt).toInt(&ok);
-  if (!ok || (muscles != 2 && muscles != 3)) {
-    return invalid("--muscles = " + parser.value(muscles_opt).toStdString() +
-                   " is not allowed; use 2 or 3");
-  }
-  const qulonglong seed = parser.value(seed_opt).toULongLong(&ok);
-  if (!ok || seed > (1ull << 53)) {
-    return invalid("--seed = " + parser.value(seed_opt).toStdString() +
-                   " is outside the allowed range [0, 2^53]");
-  }
+  int muscles = 2;
+  std::uint64_t seed = 1;
+  if (auto e = parseMuscles(parser.value(muscles_opt), &muscles); !e.empty()) return invalid(e);
+  if (auto e = parseSeed(parser.value(seed_opt), &seed); !e.empty()) return invalid(e);
   double beta = 1.0, episodes = 150, finetune_steps = 0, evaluation_s = 30.0;
   if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
     return invalid("--beta = " + parser.value(beta_opt).toStdString() +
@@ -191,8 +173,8 @@ int runHeadlessCommand(const QStringList& arguments) {
     return kExitFailure;
   }
   const pipeline::PipelineResult& r = result.value();
-  std::printf("model-based pattern: %s\n", windows(r.model_based).c_str());
-  std::printf("fine-tuned pattern:  %s\n", windows(r.fine_tuned.pattern).c_str());
+  std::printf("model-based pattern: %s\n", windowsText(r.model_based).c_str());
+  std::printf("fine-tuned pattern:  %s\n", windowsText(r.fine_tuned.pattern).c_str());
   for (const auto& e : r.evaluations) {
     std::printf("evaluation %-12s %5.1f +- %4.1f RPM over %.0f s\n", e.label.c_str(), e.mean_rpm,
                 e.sd_rpm, options.evaluation_s);

@@ -10,6 +10,7 @@
 #include "cli_input.h"
 #include "core/file_io.h"
 #include "exit_codes.h"
+#include "pattern_text.h"
 #include "resource_paths.h"
 #include "sim_to_real_command.h"
 #include "study/robustness.h"
@@ -18,19 +19,6 @@ namespace fes::app {
 namespace {
 
 int invalid(const std::string& message) { return reportInvalidInput("study", message); }
-
-std::string windows(const Pattern& p) {
-  std::string out;
-  char buf[64];
-  for (const auto& w : p.muscles) {
-    const char* tag = w.muscle == MuscleGroup::quadriceps   ? "Q"
-                      : w.muscle == MuscleGroup::hamstrings ? "H"
-                                                            : "G";
-    std::snprintf(buf, sizeof buf, "%s%.0f-%.0f ", tag, w.on_deg, w.off_deg);
-    out += buf;
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -99,10 +87,11 @@ int runStudyCommand(const QStringList& arguments) {
               "baseline", "RPM", "ratio", "8/8", "ep", "train", "search");
   options.progress = [](const study::RobustnessCase& c, int done, int total) {
     std::printf("%-28s %2d %-26s %6.1f %-26s %6.1f %6.3f %2d/%d %4d %5.1fs %5.1fs %s\n",
-                c.setup_name.c_str(), c.muscles, windows(c.learned).c_str(),
-                c.learned_score.mean_rpm, windows(c.baseline).c_str(), c.baseline_score.mean_rpm,
-                c.ratio(), c.learned_score.rides_cycling, c.learned_score.rides, c.episodes,
-                c.train_wall_s, c.search_wall_s, c.passes() ? "pass" : "FAIL");
+                c.setup_name.c_str(), c.muscles, compactWindows(c.learned).c_str(),
+                c.learned_score.mean_rpm, compactWindows(c.baseline).c_str(),
+                c.baseline_score.mean_rpm, c.ratio(), c.learned_score.rides_cycling,
+                c.learned_score.rides, c.episodes, c.train_wall_s, c.search_wall_s,
+                c.passes() ? "pass" : "FAIL");
     std::fflush(stdout);
     std::fprintf(stderr, "study: %d/%d cases\n", done, total);
   };

@@ -40,9 +40,8 @@ int runTrainCommand(const QStringList& arguments) {
   parser.addHelpOption();
   parser.addPositionalArgument("train", "the command");
   const QCommandLineOption setup_opt = setupOption();
-  const QCommandLineOption muscles_opt("muscles", "2 (quadriceps, hamstrings) or 3 (+ gluteus).",
-                                       "N", "2");
-  const QCommandLineOption seed_opt("seed", "Random seed, 0-2^53.", "N", "1");
+  const QCommandLineOption muscles_opt = musclesOption();
+  const QCommandLineOption seed_opt = seedOption();
   const QCommandLineOption beta_opt("beta", "Action penalty weight, 0-10.", "B", "1");
   const QCommandLineOption episodes_opt("max-episodes", "Episode budget, 10-2000.", "N", "150");
   const QCommandLineOption out_opt("out", "Output folder (created if needed).", "DIR");
@@ -52,17 +51,11 @@ int runTrainCommand(const QStringList& arguments) {
     std::cout << parser.helpText().toStdString();
     return kExitOk;
   }
+  int muscles = 2;
+  std::uint64_t seed = 1;
+  if (auto e = parseMuscles(parser.value(muscles_opt), &muscles); !e.empty()) return invalid(e);
+  if (auto e = parseSeed(parser.value(seed_opt), &seed); !e.empty()) return invalid(e);
   bool ok = false;
-  const int muscles = parser.value(muscles_opt).toInt(&ok);
-  if (!ok || (muscles != 2 && muscles != 3)) {
-    return invalid("--muscles = " + parser.value(muscles_opt).toStdString() +
-                   " is not allowed; use 2 or 3");
-  }
-  const qulonglong seed = parser.value(seed_opt).toULongLong(&ok);
-  if (!ok || seed > (1ull << 53)) {
-    return invalid("--seed = " + parser.value(seed_opt).toStdString() +
-                   " is outside the allowed range [0, 2^53]");
-  }
   const double beta = parser.value(beta_opt).toDouble(&ok);
   if (!ok || !std::isfinite(beta) || beta < 0.0 || beta > 10.0) {
     return invalid("--beta = " + parser.value(beta_opt).toStdString() +
