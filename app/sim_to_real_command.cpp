@@ -10,6 +10,7 @@
 #include "cli_input.h"
 #include "core/file_io.h"
 #include "exit_codes.h"
+#include "pattern_text.h"
 #include "pipeline/pipeline.h"
 #include "virtual_rig/virtual_rig.h"
 
@@ -17,19 +18,6 @@ namespace fes::app {
 namespace {
 
 int invalid(const std::string& message) { return reportInvalidInput("study sim-to-real", message); }
-
-std::string windows(const Pattern& p) {
-  std::string out;
-  char buf[64];
-  for (const auto& w : p.muscles) {
-    const char* tag = w.muscle == MuscleGroup::quadriceps   ? "Q"
-                      : w.muscle == MuscleGroup::hamstrings ? "H"
-                                                            : "G";
-    std::snprintf(buf, sizeof buf, "%s%.0f-%.0f ", tag, w.on_deg, w.off_deg);
-    out += buf;
-  }
-  return out.empty() ? "-" : out;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -99,7 +87,7 @@ int runSimToRealStudy(const QStringList& arguments) {
     return kExitFailure;
   }
   std::printf("model-based pattern: %s (%.1f RPM on the model, %d episodes, %.1f s)\n",
-              windows(trained.extracted.pattern).c_str(), trained.selected_score.mean_rpm,
+              compactWindows(trained.extracted.pattern).c_str(), trained.selected_score.mean_rpm,
               trained.episodes, trained.wall_s);
   std::printf("%-6s %-10s %13s %13s %7s  %-24s %5s %5s\n", "rider", "profile", "model-based",
               "fine-tuned", "gain", "fine-tuned pattern", "trans", "s");
@@ -110,7 +98,7 @@ int runSimToRealStudy(const QStringList& arguments) {
     const std::string spec = std::to_string(static_cast<long long>(first) + k);
     auto rig = devices::VirtualRig::create(setup.value(), spec, options.stimulation);
     if (!rig) return invalid("rider " + spec + ": " + rig.error());
-    auto r = pipeline::runRiderStages(model.value(), *rig.value(), options, trained);
+    auto r = pipeline::runRiderStages(*rig.value(), options, trained);
     if (!r) {
       std::cerr << "fescycle study sim-to-real: rider " << spec << ": " << r.error() << "\n";
       return kExitFailure;
@@ -122,7 +110,8 @@ int runSimToRealStudy(const QStringList& arguments) {
     wins += ft > mb ? 1 : 0;
     std::printf("%-6s %-10s %6.1f+-%4.1f %6.1f+-%4.1f %+6.1f%%  %-24s %5zu %5.1f\n", spec.c_str(),
                 rig.value()->cyclist().truth().name.c_str(), mb, e[0].sd_rpm, ft, e[1].sd_rpm, gain,
-                windows(r->fine_tuned.pattern).c_str(), r->transitions.size(), r->timings.total_s);
+                compactWindows(r->fine_tuned.pattern).c_str(), r->transitions.size(),
+                r->timings.total_s);
     std::fflush(stdout);
     table.push_back({{"rider", spec},
                      {"description", r->rig},

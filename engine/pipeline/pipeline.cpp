@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 
 #include "rl/pattern_extraction.h"
 #include "rl/sac.h"
@@ -41,21 +40,6 @@ Result<session::Recording> ride(session::SessionRig& rig, const Pattern& pattern
   return rec;
 }
 
-// The rider's steady cadence in the sessions: the median of every sample after the first
-// half of its session, over the sessions the safety layer did not stop.
-double riderCadence(const std::vector<SessionResult>& sessions) {
-  std::vector<double> rpm;
-  for (const SessionResult& s : sessions) {
-    if (s.recording.stopped_by_safety) continue;
-    for (const auto& sample : s.recording.samples) {
-      if (sample.time_s >= 0.5 * s.plan.seconds) rpm.push_back(sample.cadence_rpm);
-    }
-  }
-  if (rpm.empty()) return 0.0;
-  std::nth_element(rpm.begin(), rpm.begin() + static_cast<long>(rpm.size() / 2), rpm.end());
-  return rpm[rpm.size() / 2];
-}
-
 }  // namespace
 
 const char* toString(Stage stage) {
@@ -74,6 +58,14 @@ const char* toString(Stage stage) {
       return "done";
   }
   return "?";
+}
+
+const Evaluation* recommended(const PipelineResult& result) {
+  const Evaluation* best = nullptr;
+  for (const Evaluation& e : result.evaluations) {
+    if (!best || e.mean_rpm > best->mean_rpm) best = &e;
+  }
+  return best;
 }
 
 void cadenceStatistics(const session::Recording& recording, double from_s, double* mean_rpm,
@@ -121,7 +113,7 @@ Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRi
     return out;
   }
   report(options, Stage::training, 1.0, "model-based pattern learned");
-  auto rest = runRiderStages(model, rig, options, std::move(out.training));
+  auto rest = runRiderStages(rig, options, std::move(out.training));
   if (!rest) return rest;
   PipelineResult done = std::move(rest).value();
   done.timings.train_s = out.timings.train_s;
@@ -129,8 +121,8 @@ Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRi
   return done;
 }
 
-Result<PipelineResult> runRiderStages(const CyclingModel& model, session::SessionRig& rig,
-                                      const PipelineOptions& options, rl::TrainingResult training) {
+Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOptions& options,
+                                      rl::TrainingResult training) {
   if (training.extracted.pattern.muscles.empty()) {
     return Error{
         "pipeline: the learned policy never stimulates above the threshold, so there "
@@ -199,11 +191,11 @@ Result<PipelineResult> runRiderStages(const CyclingModel& model, session::Sessio
     out.cancelled = true;
     return out;
   }
-  rl::CyclingEnvConfig env_config;
-  env_config.muscles = options.muscles;
-  env_config.beta = options.beta;
-  // the fine-tuned policy knows the rider's states, not the model's: extract it along a
-  // steady ride at the rider's own cadence (pattern_extraction.h)
+  // the fine-tuned policy knows the rider's states, not the model's: extract it on the
+  // recorded states themselves, with a(t-1) as the rider got it. A self-fed ride (on the
+  // model or at the rider's cadence) lets a policy that leans on a(t-1) stretch its own
+  // windows; measured over riders 1-10 (CQL.md): -22.5 % (at cadence), -17.2 % (model),
+  // -14.7 % (states) at CQL weight 0.5
   auto agent = rl::SacAgent::deserialize(out.finetune.agent);
   if (!agent) return Error{"pipeline: fine-tuned agent: " + agent.error()};
   std::mt19937_64 unused(0);
@@ -211,8 +203,7 @@ Result<PipelineResult> runRiderStages(const CyclingModel& model, session::Sessio
   const rl::Policy policy = [&](const float* state, float* action) {
     a.act(state, action, true, unused);
   };
-  out.fine_tuned = rl::extractPatternAtCadence(
-      policy, options.muscles, riderCadence(out.sessions) * std::numbers::pi / 30.0);
+  out.fine_tuned = rl::extractPatternOnStates(policy, options.muscles, out.transitions);
   out.fine_tuned.pattern.name = "fine-tuned";
   out.timings.finetune_s = secondsSince(t0);
   report(options, Stage::finetuning, 1.0, "fine-tuned pattern extracted");

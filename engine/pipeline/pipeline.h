@@ -80,6 +80,10 @@ struct PipelineResult {
   bool cancelled = false;
 };
 
+// The evaluated pattern that rode the rider fastest (ties: the earlier, so model-based
+// before fine-tuned); nullptr without evaluations.
+const Evaluation* recommended(const PipelineResult& result);
+
 // Mean and sample sd of cadence over the samples with time >= from_s.
 void cadenceStatistics(const session::Recording& recording, double from_s, double* mean_rpm,
                        double* sd_rpm);
@@ -90,8 +94,7 @@ Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRi
                                    const PipelineOptions& options);
 // Everything after training, from a given model-based training result (what a study of
 // many riders with the same model shares); timings.train_s stays 0.
-Result<PipelineResult> runRiderStages(const CyclingModel& model, session::SessionRig& rig,
-                                      const PipelineOptions& options,
+Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOptions& options,
                                       rl::TrainingResult training);
 
 }  // namespace fes::pipeline

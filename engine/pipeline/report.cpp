@@ -64,6 +64,10 @@ std::string reportJson(const PipelineResult& r, const ReportContext& c) {
   ft["extraction_steady"] = r.fine_tuned.steady;
   j["fine_tuned"] = ft;
   if (emg) j["emg"] = evaluationJson(*emg);
+  // what the evaluations favour; the therapist approves a pattern, this only informs
+  if (const Evaluation* best = recommended(r)) {
+    j["recommended"] = {{"label", best->label}, {"mean_rpm", number(best->mean_rpm)}};
+  }
   j["training"] = {{"episodes", r.training.episodes},
                    {"plateau_episode", r.training.plateau_episode},
                    {"selected_episode", r.training.selected_episode},

@@ -2,8 +2,9 @@
 // Step 5 of the method: fine-tune the model-based agent offline, with CQL, on the
 // transitions of the ten short sessions (paper: 100 s of cycling = 4,000 tuples, about
 // a minute of training). A fixed number of gradient steps on minibatches drawn uniformly
-// from the data; the fine-tuned policy becomes a pattern by the same threshold
-// extraction as the model-based one (fineTunedPattern). Runs on the calling thread,
+// from the data; the fine-tuned policy becomes a pattern by threshold extraction, in the
+// pipeline on the recorded states (extractPatternOnStates), or on the model as the
+// model-based one (fineTunedPattern). Runs on the calling thread,
 // reports progress and honours cancellation. Defaults and why: rl/CQL.md.
 #include <atomic>
 #include <cstdint>
@@ -32,7 +33,10 @@ struct OfflineStepStats {
 };
 
 struct OfflineFineTuneOptions {
-  CqlConfig cql;  // cql.seed is replaced by `seed`
+  // cql.seed is replaced by `seed`. Weight 2 (= the paper's Eq. 5 under Adam), not
+  // CqlConfig's 0.5: with the fine-tuned pattern extracted on the session states, 2 gave
+  // -3.6 % mean over riders 1-10 against -14.7 % at 0.5 (CQL.md, "Sim-to-real study")
+  CqlConfig cql{.weight = 2.0};
   // A fixed budget (no early stop): 3,000 steps of batch 256 visit each of 4,000
   // transitions ~190 times. Measured on simulated riders, the pattern improved only from
   // ~3,000 steps on, and with the default N = 1 this takes ~3.6 s here (CQL.md).

@@ -273,4 +273,61 @@ ExtractedPattern extractPatternAtCadence(const Policy& policy, int muscles, doub
   return out;
 }
 
+ExtractedPattern extractPatternOnStates(const Policy& policy, int muscles,
+                                        const std::vector<LegTransition>& transitions,
+                                        const ExtractionOptions& options) {
+  muscles = std::clamp(muscles, 1, kMaxMuscles);
+  ExtractedPattern out;
+  PolicyCurve curve;
+  std::vector<std::vector<int>> counts(muscles, std::vector<int>(curve.bins, 0));
+  for (int m = 0; m < muscles; ++m) curve.intensity[m].assign(curve.bins, 0.0);
+  const auto angleOf = [](const LegState& s) {
+    double theta = std::atan2(s.values[0], s.values[1]);  // [sin, cos] of the leg's angle
+    if (theta < 0) theta += kTwoPi;
+    return theta;
+  };
+  double cadence_sum = 0.0, swept_total = 0.0;
+  float action[kMaxMuscles] = {};
+  for (const LegTransition& t : transitions) {
+    const double theta = angleOf(t.state);
+    double swept = angleOf(t.next_state) - theta;
+    if (swept < 0) swept += kTwoPi;
+    if (swept > std::numbers::pi) swept = 0.0;  // backwards (or more than half a turn)
+    policy(t.state.values.data(), action);
+    const int first = static_cast<int>(theta / kTwoPi * curve.bins) % curve.bins;
+    const int span = static_cast<int>(swept / kTwoPi * curve.bins);
+    for (int k = 0; k <= std::min(span, curve.bins - 1); ++k) {
+      const int b = (first + k) % curve.bins;
+      for (int m = 0; m < muscles; ++m) {
+        curve.intensity[m][b] += std::clamp(action[m], 0.0f, 1.0f);
+        ++counts[m][b];
+      }
+    }
+    cadence_sum += t.state.values[2];
+    swept_total += swept;
+  }
+  for (int m = 0; m < muscles; ++m) {
+    for (int b = 0; b < curve.bins; ++b) {
+      if (counts[m][b] > 0) curve.intensity[m][b] /= counts[m][b];
+    }
+    fillGaps(curve.intensity[m], counts[m]);
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(transitions.size()));
+  curve.steady_rpm = cadence_sum / n * 60.0 / kTwoPi;
+  // both legs of a step sweep the same angle: count revolutions once
+  curve.revolutions = static_cast<int>(std::floor(0.5 * swept_total / kTwoPi));
+  out.curve = curve;
+  out.steady = curve.revolutions >= 3;
+  for (int m = 0; m < muscles; ++m) {
+    double on = 0.0, off = 0.0;
+    if (thresholdInterval(out.curve.intensity[m], options.threshold, &on, &off)) {
+      out.pattern.muscles.push_back({static_cast<MuscleGroup>(m), on, off, 1.0});
+    }
+  }
+  if (options.close_start_gaps) {
+    out.start_gap_closed_deg = closeStartGaps(out.pattern, policy, muscles, options.threshold);
+  }
+  return out;
+}
+
 }  // namespace fes::rl

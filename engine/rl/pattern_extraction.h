@@ -60,6 +60,16 @@ ExtractedPattern extractPatternAtCadence(const Policy& policy, int muscles, doub
                                          double step_s = 0.05,
                                          const ExtractionOptions& options = {});
 
+// The same extraction on recorded states instead of a rollout: the policy is asked at
+// every state of `transitions` (each leg in its own frame, a(t-1) as the rider got it),
+// its output is credited to the bins the crank swept during that step, averaged and
+// thresholded as in extractPattern. No self-fed rollout: the previous action the policy
+// sees is the one actually applied, so a policy that mostly copies a(t-1) cannot drift
+// its windows by feeding itself. steady_rpm is the data's mean cadence.
+ExtractedPattern extractPatternOnStates(const Policy& policy, int muscles,
+                                        const std::vector<LegTransition>& transitions,
+                                        const ExtractionOptions& options = {});
+
 // Thresholds one circular curve (bins over 360 deg) into the dominant ON interval;
 // false when the curve never reaches the threshold. Crossing angles are interpolated
 // linearly between bin centres and rounded to 0.1 deg.

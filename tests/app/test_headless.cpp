@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -93,6 +94,11 @@ TEST_F(Headless, ReportHasTheDocumentedStructureAndPlausibleNumbers) {
   EXPECT_NE(result_->err.find("training"), std::string::npos) << "progress on stderr";
   const auto j = readJson(*out_ / "report.json");
   EXPECT_EQ(j["format"], "fescycle.report/1");
+  ASSERT_TRUE(j.contains("recommended"));
+  const double fastest =
+      std::max({j["model_based"]["mean_rpm"].get<double>(),
+                j["fine_tuned"]["mean_rpm"].get<double>(), j["emg"]["mean_rpm"].get<double>()});
+  EXPECT_DOUBLE_EQ(j["recommended"]["mean_rpm"].get<double>(), fastest);
   expectAllNumbersFinite(j, "report");
   for (const char* key : {"model_based", "fine_tuned", "emg"}) {
     ASSERT_TRUE(j.contains(key)) << key;

@@ -87,6 +87,101 @@ TEST(ExtractPattern, RecoversThePatternOfAPatternPolicy) {
   EXPECT_LT(angle_diff(h->off_deg, h_off), 20.0) << h->off_deg;
 }
 
+// Session-like data: a crank turning at `omega` rad/s from 0.3 rad, 50 ms steps, both
+// legs (left = right + pi), the applied action being the given windows at the step's
+// start angle, a(t-1) in the state as recorded.
+std::vector<fes::rl::LegTransition> windowRide(double omega, int steps, double q_on, double q_off,
+                                               double h_on, double h_off) {
+  std::vector<fes::rl::LegTransition> out;
+  const double dt = 0.05;
+  const auto act = [&](double theta, float* a) {
+    const double deg = fes::wrapDegrees(theta * 180.0 / std::numbers::pi);
+    a[0] = fes::insideWindow(q_on, q_off, deg) ? 1.0f : 0.0f;
+    a[1] = fes::insideWindow(h_on, h_off, deg) ? 1.0f : 0.0f;
+  };
+  for (int k = 1; k < steps; ++k) {
+    for (const double leg : {0.0, std::numbers::pi}) {
+      const double th = 0.3 + omega * dt * k + leg;
+      fes::rl::LegTransition t;
+      float previous[2], now[2];
+      act(th - omega * dt, previous);
+      act(th, now);
+      t.state.values = {static_cast<float>(std::sin(th)), static_cast<float>(std::cos(th)),
+                        static_cast<float>(omega), previous[0], previous[1]};
+      const double next = th + omega * dt;
+      t.next_state.values = {static_cast<float>(std::sin(next)), static_cast<float>(std::cos(next)),
+                             static_cast<float>(omega), now[0], now[1]};
+      t.action = {now[0], now[1]};
+      out.push_back(t);
+    }
+  }
+  return out;
+}
+
+double angleDiff(double a, double b) { return std::abs(std::remainder(a - b, 360.0)); }
+
+// A pattern policy asked on recorded states gives back its windows (edges may lead by one
+// step's sweep, omega * 50 ms = 10.6 deg here, as in extractPattern).
+TEST(ExtractPatternOnStates, RecoversThePatternOfAPatternPolicy) {
+  const double omega = 3.7;                              // 35 RPM
+  const auto data = windowRide(omega, 400, 0, 0, 0, 0);  // actions unused here
+  const double q_on = 300, q_off = 80, h_on = 75, h_off = 205;
+  const fes::rl::Policy policy = [&](const float* s, float* a) {
+    const double deg = fes::wrapDegrees(std::atan2(s[0], s[1]) * 180.0 / std::numbers::pi);
+    a[0] = fes::insideWindow(q_on, q_off, deg) ? 1.0f : 0.0f;
+    a[1] = fes::insideWindow(h_on, h_off, deg) ? 1.0f : 0.0f;
+  };
+  fes::rl::ExtractionOptions options;
+  options.close_start_gaps = false;
+  const auto out = fes::rl::extractPatternOnStates(policy, 2, data, options);
+  EXPECT_TRUE(out.steady);
+  EXPECT_NEAR(out.curve.steady_rpm, omega * 30.0 / std::numbers::pi, 1e-3);
+  EXPECT_EQ(out.curve.revolutions, 11);  // 399 steps x 0.185 rad
+  const auto* q = out.pattern.window(fes::MuscleGroup::quadriceps);
+  const auto* h = out.pattern.window(fes::MuscleGroup::hamstrings);
+  ASSERT_NE(q, nullptr);
+  ASSERT_NE(h, nullptr);
+  std::printf("Q %.1f-%.1f H %.1f-%.1f\n", q->on_deg, q->off_deg, h->on_deg, h->off_deg);
+  EXPECT_LT(angleDiff(q->on_deg, q_on), 11.0) << q->on_deg;
+  EXPECT_LT(angleDiff(q->off_deg, q_off), 11.0) << q->off_deg;
+  EXPECT_LT(angleDiff(h->on_deg, h_on), 11.0) << h->on_deg;
+  EXPECT_LT(angleDiff(h->off_deg, h_off), 11.0) << h->off_deg;
+}
+
+// A policy that only copies a(t-1): on the recorded states it reproduces the recorded
+// windows shifted by a bounded lag (no drift), whereas a self-fed ride from a(-1) = 0 never starts
+// stimulating at all. Why the fine-tuned pattern is extracted on the states (CQL.md).
+TEST(ExtractPatternOnStates, ACopyingPolicyCannotStretchItsOwnWindows) {
+  const double omega = 3.7, step_deg = omega * 0.05 * 180.0 / std::numbers::pi;  // 10.6
+  const double q_on = 290, q_off = 85, h_on = 85, h_off = 170;
+  const auto data = windowRide(omega, 400, q_on, q_off, h_on, h_off);
+  const fes::rl::Policy copy = [](const float* s, float* a) {
+    a[0] = s[3];
+    a[1] = s[4];
+  };
+  fes::rl::ExtractionOptions options;
+  options.close_start_gaps = false;
+  const auto out = fes::rl::extractPatternOnStates(copy, 2, data, options);
+  const auto* q = out.pattern.window(fes::MuscleGroup::quadriceps);
+  const auto* h = out.pattern.window(fes::MuscleGroup::hamstrings);
+  ASSERT_NE(q, nullptr);
+  ASSERT_NE(h, nullptr);
+  std::printf("copy: Q %.1f-%.1f H %.1f-%.1f\n", q->on_deg, q->off_deg, h->on_deg, h->off_deg);
+  // the copy lags the applied action by one step and is credited over the next step's
+  // sweep: every edge moves later by one to two steps (10.6-21.2 deg, +-2.5 deg of bin);
+  // measured +15.0 / +18.1 / +18.1 / +18.3
+  const auto later = [&](double got, double applied) {
+    const double shift = std::remainder(got - applied, 360.0);
+    return shift > step_deg - 2.5 && shift < 2.0 * step_deg + 2.5;
+  };
+  EXPECT_TRUE(later(q->on_deg, q_on)) << q->on_deg;
+  EXPECT_TRUE(later(q->off_deg, q_off)) << q->off_deg;
+  EXPECT_TRUE(later(h->on_deg, h_on)) << h->on_deg;
+  EXPECT_TRUE(later(h->off_deg, h_off)) << h->off_deg;
+  const auto fed = fes::rl::extractPatternAtCadence(copy, 2, omega, 0.05, options);
+  EXPECT_TRUE(fed.pattern.muscles.empty());
+}
+
 }  // namespace
 
 namespace {
