@@ -25,6 +25,16 @@ void fillGaps(std::vector<double>& values, const std::vector<int>& counts) {
   }
 }
 
+// per-bin sums -> means; bins the ride never swept are interpolated
+void averageBins(PolicyCurve& curve, const std::vector<std::vector<int>>& counts, int muscles) {
+  for (int m = 0; m < muscles; ++m) {
+    for (int b = 0; b < curve.bins; ++b) {
+      if (counts[m][b] > 0) curve.intensity[m][b] /= counts[m][b];
+    }
+    fillGaps(curve.intensity[m], counts[m]);
+  }
+}
+
 }  // namespace
 
 bool thresholdInterval(const std::vector<double>& curve, double threshold, double* on_deg,
@@ -138,6 +148,24 @@ double closeStartGaps(Pattern& pattern, const Policy& policy, int muscles, doubl
   return before - uncovered();
 }
 
+namespace {
+
+// the curve -> one ON window per muscle at the threshold, then the start-up gaps closed
+void thresholdCurve(ExtractedPattern& out, const Policy& policy, int muscles,
+                    const ExtractionOptions& options) {
+  for (int m = 0; m < muscles; ++m) {
+    double on = 0.0, off = 0.0;
+    if (thresholdInterval(out.curve.intensity[m], options.threshold, &on, &off)) {
+      out.pattern.muscles.push_back({static_cast<MuscleGroup>(m), on, off, 1.0});
+    }
+  }
+  if (options.close_start_gaps) {
+    out.start_gap_closed_deg = closeStartGaps(out.pattern, policy, muscles, options.threshold);
+  }
+}
+
+}  // namespace
+
 ExtractedPattern extractPattern(const CyclingModel& model, const CyclingEnvConfig& env_config,
                                 const Policy& policy, const ExtractionOptions& options) {
   CyclingEnvConfig config = env_config;
@@ -181,27 +209,14 @@ ExtractedPattern extractPattern(const CyclingModel& model, const CyclingEnvConfi
       if (t >= warmup) cadence_sum += env.cadence();
     }
     const double revolutions = (env.crankAngle() - start_angle) / kTwoPi;
-    for (int m = 0; m < muscles; ++m) {
-      for (int b = 0; b < curve.bins; ++b) {
-        if (counts[m][b] > 0) curve.intensity[m][b] /= counts[m][b];
-      }
-      fillGaps(curve.intensity[m], counts[m]);
-    }
+    averageBins(curve, counts, muscles);
     curve.steady_rpm = cadence_sum / record * 60.0 / kTwoPi;
     curve.revolutions = static_cast<int>(std::floor(revolutions));
     out.curve = curve;
     out.steady = revolutions >= 3.0;
   }
   out.pattern.name = "model-based";
-  for (int m = 0; m < muscles; ++m) {
-    double on = 0.0, off = 0.0;
-    if (thresholdInterval(out.curve.intensity[m], options.threshold, &on, &off)) {
-      out.pattern.muscles.push_back({static_cast<MuscleGroup>(m), on, off, 1.0});
-    }
-  }
-  if (options.close_start_gaps) {
-    out.start_gap_closed_deg = closeStartGaps(out.pattern, policy, muscles, options.threshold);
-  }
+  thresholdCurve(out, policy, muscles, options);
   return out;
 }
 
@@ -251,25 +266,12 @@ ExtractedPattern extractPatternAtCadence(const Policy& policy, int muscles, doub
       }
     }
   }
-  for (int m = 0; m < muscles; ++m) {
-    for (int b = 0; b < curve.bins; ++b) {
-      if (counts[m][b] > 0) curve.intensity[m][b] /= counts[m][b];
-    }
-    fillGaps(curve.intensity[m], counts[m]);
-  }
+  averageBins(curve, counts, muscles);
   curve.steady_rpm = omega * 60.0 / kTwoPi;
   curve.revolutions = static_cast<int>(std::floor(record * step_s / revolution_s));
   out.curve = curve;
   out.steady = true;
-  for (int m = 0; m < muscles; ++m) {
-    double on = 0.0, off = 0.0;
-    if (thresholdInterval(out.curve.intensity[m], options.threshold, &on, &off)) {
-      out.pattern.muscles.push_back({static_cast<MuscleGroup>(m), on, off, 1.0});
-    }
-  }
-  if (options.close_start_gaps) {
-    out.start_gap_closed_deg = closeStartGaps(out.pattern, policy, muscles, options.threshold);
-  }
+  thresholdCurve(out, policy, muscles, options);
   return out;
 }
 
@@ -306,27 +308,14 @@ ExtractedPattern extractPatternOnStates(const Policy& policy, int muscles,
     cadence_sum += t.state.values[2];
     swept_total += swept;
   }
-  for (int m = 0; m < muscles; ++m) {
-    for (int b = 0; b < curve.bins; ++b) {
-      if (counts[m][b] > 0) curve.intensity[m][b] /= counts[m][b];
-    }
-    fillGaps(curve.intensity[m], counts[m]);
-  }
+  averageBins(curve, counts, muscles);
   const double n = std::max<double>(1.0, static_cast<double>(transitions.size()));
   curve.steady_rpm = cadence_sum / n * 60.0 / kTwoPi;
   // both legs of a step sweep the same angle: count revolutions once
   curve.revolutions = static_cast<int>(std::floor(0.5 * swept_total / kTwoPi));
   out.curve = curve;
   out.steady = curve.revolutions >= 3;
-  for (int m = 0; m < muscles; ++m) {
-    double on = 0.0, off = 0.0;
-    if (thresholdInterval(out.curve.intensity[m], options.threshold, &on, &off)) {
-      out.pattern.muscles.push_back({static_cast<MuscleGroup>(m), on, off, 1.0});
-    }
-  }
-  if (options.close_start_gaps) {
-    out.start_gap_closed_deg = closeStartGaps(out.pattern, policy, muscles, options.threshold);
-  }
+  thresholdCurve(out, policy, muscles, options);
   return out;
 }
 
