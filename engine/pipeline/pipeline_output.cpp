@@ -33,6 +33,24 @@ plot::CadenceTrace traceOf(const std::string& name, const session::Recording& r)
   return t;
 }
 
+store::SessionRecord sessionRecord(store::RowId run_id, int ordinal, store::RowId pattern_id,
+                                   store::RowId rider_id, store::SessionKind kind, double planned_s,
+                                   double start_crank_deg, const ReportContext& c, double mean_rpm,
+                                   double sd_rpm) {
+  store::SessionRecord rec;
+  rec.pipeline_run_id = run_id;
+  rec.ordinal = ordinal;
+  rec.pattern_id = pattern_id;
+  rec.rider_id = rider_id;
+  rec.kind = kind;
+  rec.planned_s = planned_s;
+  rec.start_crank_deg = start_crank_deg;
+  rec.assisted = c.options.session.assisted_start;
+  rec.mean_rpm = mean_rpm;
+  rec.sd_rpm = sd_rpm;
+  return rec;
+}
+
 // The project database of this run: every pattern, both trainings with their agents,
 // every session with samples and transitions, and the evaluations.
 Result<bool> writeDatabase(const PipelineResult& r, const ReportContext& c,
@@ -79,17 +97,9 @@ Result<bool> writeDatabase(const PipelineResult& r, const ReportContext& c,
                                             model_based_id}));
       pattern_id = variant_id;
     }
-    store::SessionRecord rec;
-    rec.pipeline_run_id = run_id;
-    rec.ordinal = s.plan.ordinal;
-    rec.pattern_id = pattern_id;
-    rec.rider_id = rider_id;
-    rec.kind = store::SessionKind::adjustment;
-    rec.planned_s = s.plan.seconds;
-    rec.start_crank_deg = s.plan.start_crank_deg;
-    rec.assisted = c.options.session.assisted_start;
-    rec.mean_rpm = s.mean_rpm;
-    rec.sd_rpm = s.sd_rpm;
+    const store::SessionRecord rec =
+        sessionRecord(run_id, s.plan.ordinal, pattern_id, rider_id, store::SessionKind::adjustment,
+                      s.plan.seconds, s.plan.start_crank_deg, c, s.mean_rpm, s.sd_rpm);
     FES_TRY(session_id, db.insertSession(rec, s.recording));
     const auto converted = session::toTransitions(s.recording, to);
     FES_TRY(rows, db.insertTransitions(session_id, converted.transitions, 3 + c.options.muscles,
@@ -122,17 +132,9 @@ Result<bool> writeDatabase(const PipelineResult& r, const ReportContext& c,
       pattern_id = id;
     }
     if (pattern_id == 0) continue;
-    store::SessionRecord rec;
-    rec.pipeline_run_id = run_id;
-    rec.ordinal = ++ordinal;
-    rec.pattern_id = pattern_id;
-    rec.rider_id = rider_id;
-    rec.kind = store::SessionKind::evaluation;
-    rec.planned_s = c.options.evaluation_s;
-    rec.start_crank_deg = c.options.evaluation_start_crank_deg;
-    rec.assisted = c.options.session.assisted_start;
-    rec.mean_rpm = e.mean_rpm;
-    rec.sd_rpm = e.sd_rpm;
+    const store::SessionRecord rec = sessionRecord(
+        run_id, ++ordinal, pattern_id, rider_id, store::SessionKind::evaluation,
+        c.options.evaluation_s, c.options.evaluation_start_crank_deg, c, e.mean_rpm, e.sd_rpm);
     FES_TRY(session_id, db.insertSession(rec, e.recording));
     store::EvaluationRecord ev;
     ev.pipeline_run_id = run_id;

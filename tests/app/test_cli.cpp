@@ -11,29 +11,17 @@
 #include <sstream>
 #include <string>
 
+#include "../support/cli_run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
+using fes::testing::CliRun;
 
 CliRun run(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("fescycle_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
-  const std::string cmd = std::string(FES_BIN) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return fes::testing::runFescycle(
+      args, fs::temp_directory_path() / ("fescycle_cli_" + std::to_string(::getpid())));
 }
 
 std::string res(const std::string& rel) { return std::string(FES_RESOURCES_DIR) + "/" + rel; }

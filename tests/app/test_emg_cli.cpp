@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "../support/cli_run.h"
 #include "emg/emg_recording.h"
 #include "emg/synthetic_emg.h"
 
@@ -22,33 +23,16 @@ namespace fs = std::filesystem;
 using namespace fes;
 using namespace fes::emg;
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
+using fes::testing::CliRun;
+using fes::testing::slurp;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("fescycle_emg_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return fes::testing::scratchPath("fescycle_emg_cli", name);
 }
 
 // `cd` into `cwd` first when given (for the default ./pattern.json)
 CliRun run(const std::string& args, const fs::path& cwd = {}) {
-  const std::string out = scratch("stdout.txt").string(), err = scratch("stderr.txt").string();
-  std::string cmd = std::string(FES_BIN) + " " + args + " >" + out + " 2>" + err;
-  if (!cwd.empty()) cmd = "cd " + cwd.string() + " && " + cmd;
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return fes::testing::runFescycle(args, scratch("").parent_path(), cwd);
 }
 
 const std::string kExample = std::string(FES_RESOURCES_DIR) + "/emg/example_recording.csv";

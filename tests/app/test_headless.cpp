@@ -13,35 +13,21 @@
 #include <sstream>
 #include <string>
 
+#include "../support/cli_run.h"
 #include "store/store.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code;
-  std::string out, err;
-};
+using fes::testing::CliRun;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("fescycle_headless_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  return fes::testing::scratchPath("fescycle_headless", name);
 }
 
 CliRun run(const std::string& args) {
-  const std::string out = scratch("stdout.txt").string(), err = scratch("stderr.txt").string();
-  const std::string cmd = std::string(FES_BIN) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return fes::testing::runFescycle(args, scratch("").parent_path());
 }
 
 nlohmann::json readJson(const fs::path& p) {

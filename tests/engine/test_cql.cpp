@@ -16,41 +16,13 @@
 #include <string>
 #include <vector>
 
+#include "../support/allocation_counter.h"
 #include "model/cycling_model.h"
 #include "rl/cql.h"
 #include "rl/nn_squashed_gaussian.h"
 #include "rl/offline_finetune.h"
 #include "rl/rng.h"
 #include "setup/setup.h"
-
-// ---- allocation counter (as in test_sac.cpp) -------------------------------------------
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define FES_COUNT_ALLOCATIONS 1
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void noteAllocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-extern "C" {
-void* __libc_malloc(std::size_t size) noexcept;
-void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
-void* __libc_realloc(void* pointer, std::size_t size) noexcept;
-void* malloc(std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) noexcept {
-  noteAllocation();
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
 
 namespace fes::rl {
 namespace {
