@@ -183,6 +183,10 @@ int runHeadlessCommand(const QStringList& arguments) {
     std::printf("fine-tuning gain: %+.1f %%\n",
                 100.0 * (r.evaluations[1].mean_rpm / r.evaluations[0].mean_rpm - 1.0));
   }
+  if (const pipeline::Evaluation* best = pipeline::recommended(r)) {
+    std::printf("rode fastest: %s (the therapist approves the pattern to use)\n",
+                best->label.c_str());
+  }
   std::printf(
       "%zu sessions, %zu transitions; timings: train %.1f s, sessions %.1f s, "
       "fine-tune %.1f s, evaluation %.1f s, total %.1f s\n",

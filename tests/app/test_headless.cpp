@@ -78,6 +78,7 @@ CliRun* Headless::result_ = nullptr;
 TEST_F(Headless, ReportHasTheDocumentedStructureAndPlausibleNumbers) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   EXPECT_NE(result_->err.find("training"), std::string::npos) << "progress on stderr";
+  EXPECT_NE(result_->out.find("rode fastest: "), std::string::npos) << result_->out;
   const auto j = readJson(*out_ / "report.json");
   EXPECT_EQ(j["format"], "fescycle.report/1");
   ASSERT_TRUE(j.contains("recommended"));
