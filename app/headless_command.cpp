@@ -179,9 +179,8 @@ int runHeadlessCommand(const QStringList& arguments) {
     std::printf("evaluation %-12s %5.1f +- %4.1f RPM over %.0f s\n", e.label.c_str(), e.mean_rpm,
                 e.sd_rpm, options.evaluation_s);
   }
-  if (r.evaluations.size() >= 2 && r.evaluations[0].mean_rpm > 0.0) {
-    std::printf("fine-tuning gain: %+.1f %%\n",
-                100.0 * (r.evaluations[1].mean_rpm / r.evaluations[0].mean_rpm - 1.0));
+  if (const auto gain = pipeline::fineTuningGainPercent(r)) {
+    std::printf("fine-tuning gain: %+.1f %%\n", *gain);
   }
   if (const pipeline::Evaluation* best = pipeline::recommended(r)) {
     std::printf("rode fastest: %s (the therapist approves the pattern to use)\n",

@@ -105,7 +105,8 @@ int runSimToRealStudy(const QStringList& arguments) {
     }
     const auto& e = r->evaluations;
     const double mb = e.at(0).mean_rpm, ft = e.at(1).mean_rpm;
-    const double gain = mb > 0.5 ? 100.0 * (ft / mb - 1.0) : 0.0;
+    // a rider the model-based pattern cannot start (< 0.5 RPM) compares nothing: gain 0
+    const double gain = pipeline::fineTuningGainPercent(r.value(), 0.5).value_or(0.0);
     gains.push_back(gain);
     wins += ft > mb ? 1 : 0;
     std::printf("%-6s %-10s %6.1f+-%4.1f %6.1f+-%4.1f %+6.1f%%  %-24s %5zu %5.1f\n", spec.c_str(),

@@ -40,6 +40,17 @@ Result<session::Recording> ride(session::SessionRig& rig, const Pattern& pattern
   return rec;
 }
 
+// Empty when the options can run; otherwise what is wrong.
+std::string validateOptions(const PipelineOptions& options) {
+  if (options.muscles != 2 && options.muscles != 3) {
+    return "pipeline: muscles must be 2 or 3, got " + std::to_string(options.muscles);
+  }
+  if (!(options.evaluation_s >= 5.0 && options.evaluation_s <= 600.0)) {
+    return "pipeline: evaluation_s must be in [5, 600] s";
+  }
+  return {};
+}
+
 }  // namespace
 
 const char* toString(Stage stage) {
@@ -58,6 +69,23 @@ const char* toString(Stage stage) {
       return "done";
   }
   return "?";
+}
+
+const Evaluation* findEvaluation(const PipelineResult& result, const std::string& label) {
+  for (const Evaluation& e : result.evaluations) {
+    if (e.label == label) return &e;
+  }
+  return nullptr;
+}
+
+std::optional<double> fineTuningGainPercent(const PipelineResult& result,
+                                            double min_model_based_rpm) {
+  const Evaluation* model_based = findEvaluation(result, "model_based");
+  const Evaluation* fine_tuned = findEvaluation(result, "fine_tuned");
+  if (!model_based || !fine_tuned || !(model_based->mean_rpm > min_model_based_rpm)) {
+    return std::nullopt;
+  }
+  return 100.0 * (fine_tuned->mean_rpm / model_based->mean_rpm - 1.0);
 }
 
 const Evaluation* recommended(const PipelineResult& result) {
@@ -84,11 +112,8 @@ void cadenceStatistics(const session::Recording& recording, double from_s, doubl
 
 Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRig& rig,
                                    const PipelineOptions& options) {
-  if (options.muscles != 2 && options.muscles != 3) {
-    return Error{"pipeline: muscles must be 2 or 3, got " + std::to_string(options.muscles)};
-  }
-  if (!(options.evaluation_s >= 5.0 && options.evaluation_s <= 600.0)) {
-    return Error{"pipeline: evaluation_s must be in [5, 600] s"};
+  if (const std::string problem = validateOptions(options); !problem.empty()) {
+    return Error{problem};
   }
   const auto total_t0 = Clock::now();
   PipelineResult out;
@@ -123,6 +148,9 @@ Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRi
 
 Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOptions& options,
                                       rl::TrainingResult training) {
+  if (const std::string problem = validateOptions(options); !problem.empty()) {
+    return Error{problem};
+  }
   if (training.extracted.pattern.muscles.empty()) {
     return Error{
         "pipeline: the learned policy never stimulates above the threshold, so there "
@@ -134,9 +162,8 @@ Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOp
   out.training = std::move(training);
   out.model_based = out.training.extracted.pattern;
   out.model_based.name = "model-based";
-  auto t0 = Clock::now();
   // 2. ten sessions
-  t0 = Clock::now();
+  auto t0 = Clock::now();
   session::SessionPlanOptions plan_options = options.plan;
   const auto plan = session::planSessions(out.model_based, plan_options);
   if (!plan) return Error{plan.error()};
@@ -161,6 +188,7 @@ Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOp
     s.recording = std::move(rec).value();
     cadenceStatistics(s.recording, 0.5 * planned.seconds, &s.mean_rpm, &s.sd_rpm);
     const auto converted = session::toTransitions(s.recording, to);
+    s.first_transition = out.transitions.size();
     s.transitions = static_cast<int>(converted.transitions.size());
     out.transitions.insert(out.transitions.end(), converted.transitions.begin(),
                            converted.transitions.end());

@@ -5,6 +5,7 @@
 // calling thread, reports progress and honours cancellation. Writes no files: see
 // pipeline_output.h for the report, recordings, plots and database.
 #include <atomic>
+#include <cstddef>
 #include <functional>
 #include <optional>
 #include <string>
@@ -51,7 +52,9 @@ struct SessionResult {
   session::Recording recording;
   double mean_rpm = 0.0;  // over the last half of the session
   double sd_rpm = 0.0;
-  int transitions = 0;  // kept from this session
+  // this session's transitions: PipelineResult::transitions[first_transition, + transitions)
+  std::size_t first_transition = 0;
+  int transitions = 0;
 };
 
 struct Evaluation {
@@ -79,6 +82,14 @@ struct PipelineResult {
   PipelineTimings timings;
   bool cancelled = false;
 };
+
+// The evaluation with this label ("model_based", "fine_tuned", "emg"), or nullptr.
+const Evaluation* findEvaluation(const PipelineResult& result, const std::string& label);
+
+// 100 (fine-tuned / model-based - 1) of the two evaluations' mean cadence; nothing when
+// either is missing or the model-based pattern rode no faster than min_model_based_rpm.
+std::optional<double> fineTuningGainPercent(const PipelineResult& result,
+                                            double min_model_based_rpm = 0.0);
 
 // The evaluated pattern that rode the rider fastest (ties: the earlier, so model-based
 // before fine-tuned); nullptr without evaluations.

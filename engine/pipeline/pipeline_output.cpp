@@ -84,12 +84,6 @@ Result<bool> writeDatabase(const PipelineResult& r, const ReportContext& c,
   sac.wall_s = r.training.wall_s;
   FES_TRY(sac_id, db.insertTrainingRun(sac));
   (void)sac_id;
-  const session::TransitionOptions to = [&] {
-    session::TransitionOptions o = c.options.transitions;
-    o.muscles = c.options.muscles;
-    o.beta = c.options.beta;
-    return o;
-  }();
   for (const SessionResult& s : r.sessions) {
     store::RowId pattern_id = model_based_id;
     if (s.plan.ordinal > 1) {
@@ -101,8 +95,10 @@ Result<bool> writeDatabase(const PipelineResult& r, const ReportContext& c,
         sessionRecord(run_id, s.plan.ordinal, pattern_id, rider_id, store::SessionKind::adjustment,
                       s.plan.seconds, s.plan.start_crank_deg, c, s.mean_rpm, s.sd_rpm);
     FES_TRY(session_id, db.insertSession(rec, s.recording));
-    const auto converted = session::toTransitions(s.recording, to);
-    FES_TRY(rows, db.insertTransitions(session_id, converted.transitions, 3 + c.options.muscles,
+    // the very transitions the fine-tuning used, this session's slice of them
+    const auto first = r.transitions.begin() + static_cast<std::ptrdiff_t>(s.first_transition);
+    const std::vector<rl::LegTransition> transitions(first, first + s.transitions);
+    FES_TRY(rows, db.insertTransitions(session_id, transitions, 3 + c.options.muscles,
                                        c.options.muscles));
     (void)rows;
   }
@@ -193,11 +189,10 @@ Result<std::vector<std::string>> writePipelineOutputs(const PipelineResult& r, R
     text("patterns/fine_tuned.json", toJson(r.fine_tuned.pattern));
     c.files.emplace_back("fine_tuned_pattern", "patterns/fine_tuned.json");
   }
-  for (const Evaluation& e : r.evaluations) {
-    if (e.label == "emg") {
-      text("patterns/emg.json", toJson(e.pattern));
-      c.files.emplace_back("emg_pattern", "patterns/emg.json");
-    }
+  const Evaluation* emg = findEvaluation(r, "emg");
+  if (emg) {
+    text("patterns/emg.json", toJson(emg->pattern));
+    c.files.emplace_back("emg_pattern", "patterns/emg.json");
   }
   // recordings
   c.session_recordings.clear();
@@ -225,9 +220,7 @@ Result<std::vector<std::string>> writePipelineOutputs(const PipelineResult& r, R
     dials.push_back(
         plot::dialPatternWithPolicy("fine-tuned", r.fine_tuned.pattern, r.fine_tuned.curve));
   }
-  for (const Evaluation& e : r.evaluations) {
-    if (e.label == "emg") dials.push_back({"EMG-based", e.pattern, {}});
-  }
+  if (emg) dials.push_back({"EMG-based", emg->pattern, {}});
   figure("patterns", plot::patternDialSvg(dials));
   std::vector<plot::CadenceTrace> session_traces;
   for (const SessionResult& s : r.sessions) {

@@ -42,14 +42,9 @@ std::string reportJson(const PipelineResult& r, const ReportContext& c) {
                    {"evaluation_rest_s", c.options.evaluation_rest_s},
                    {"finetune_steps", c.options.finetune.gradient_steps},
                    {"cql_weight", c.options.finetune.cql.weight}};
-  const Evaluation* model_based = nullptr;
-  const Evaluation* fine_tuned = nullptr;
-  const Evaluation* emg = nullptr;
-  for (const Evaluation& e : r.evaluations) {
-    if (e.label == "model_based") model_based = &e;
-    if (e.label == "fine_tuned") fine_tuned = &e;
-    if (e.label == "emg") emg = &e;
-  }
+  const Evaluation* model_based = findEvaluation(r, "model_based");
+  const Evaluation* fine_tuned = findEvaluation(r, "fine_tuned");
+  const Evaluation* emg = findEvaluation(r, "emg");
   Json mb = model_based ? evaluationJson(*model_based) : Json::object();
   if (!model_based) mb["pattern"] = patternJson(r.model_based);
   mb["on_model"] = {{"mean_rpm", number(r.training.selected_score.mean_rpm)},
@@ -58,9 +53,7 @@ std::string reportJson(const PipelineResult& r, const ReportContext& c) {
   j["model_based"] = mb;
   Json ft = fine_tuned ? evaluationJson(*fine_tuned) : Json::object();
   if (!fine_tuned) ft["pattern"] = patternJson(r.fine_tuned.pattern);
-  if (model_based && fine_tuned && model_based->mean_rpm > 0.0) {
-    ft["gain_percent"] = number(100.0 * (fine_tuned->mean_rpm / model_based->mean_rpm - 1.0));
-  }
+  if (const auto gain = fineTuningGainPercent(r)) ft["gain_percent"] = number(*gain);
   ft["extraction_steady"] = r.fine_tuned.steady;
   j["fine_tuned"] = ft;
   if (emg) j["emg"] = evaluationJson(*emg);
