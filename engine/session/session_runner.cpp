@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "model/cycling_model.h"
+
 namespace fes::session {
 
 Recording runSession(const Pattern& pattern, const std::string& name,
@@ -32,11 +34,10 @@ Recording runSession(const Pattern& pattern, const std::string& name,
     if (reading) {
       s.crank_angle_deg = reading->crank_angle_deg;
       s.cadence_rpm = reading->cadence_rpm;
-      const double theta = reading->crank_angle_deg * std::numbers::pi / 180.0;
-      for (const StimulationWindow& w : pattern.muscles) {
-        right[static_cast<int>(w.muscle)] = pattern.rightIntensity(w.muscle, theta);
-        left[static_cast<int>(w.muscle)] = pattern.leftIntensity(w.muscle, theta);
-      }
+      const Excitation e =
+          excitationFromPattern(pattern, reading->crank_angle_deg * std::numbers::pi / 180.0);
+      right = e.right;
+      left = e.left;
       if (!std::isnan(last_angle)) {
         // the shorter way round between two readings 25 ms apart
         const double d = std::remainder(reading->crank_angle_deg - last_angle, 360.0);
