@@ -31,8 +31,10 @@ void VirtualRig::rest(double seconds) {
 
 void VirtualRig::prepareSession(double start_crank_deg) {
   cyclist_->startSession(start_crank_deg);
-  // the session clock restarted: the layer's time base (ramps, stall timer) with it
-  safety_->reset();
+  // the session clock restarted: the layer's time base (ramps, stall timer) with it. A
+  // latched stop is not cleared here (an e-stop pressed during the rest must hold); only
+  // clearSafetyStop() may clear one, and it refuses an e-stop or a lost device.
+  if (!safety_->latched()) safety_->reset();
 }
 
 bool VirtualRig::clearSafetyStop() {

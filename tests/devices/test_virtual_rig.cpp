@@ -68,6 +68,24 @@ TEST(VirtualRig, StallEndsOnlyThatSessionButEmergencyStopEndsTheMethod) {
   EXPECT_FALSE(rig.clearSafetyStop()) << "an e-stop is the user's to clear";
 }
 
+TEST(VirtualRig, EmergencyStopDuringTheRestHoldsThroughTheNextSession) {
+  auto made = VirtualRig::create(fes::Setup{}, "typical", {});
+  ASSERT_TRUE(made) << made.error();
+  VirtualRig& rig = *made.value();
+  rig.rest(60.0);
+  rig.safety().emergencyStop();
+  rig.prepareSession(0.0);
+  session::RigPorts ports = rig.ports();
+  const auto rec = session::runSession(defaultPattern(), "after e-stop", {}, {}, ports);
+  EXPECT_TRUE(rec.stopped_by_safety);
+  EXPECT_EQ(rec.stop_reason, "emergency stop");
+  EXPECT_TRUE(rec.samples.empty()) << "not one command may reach the muscles";
+  for (int c = 0; c < session::kStimulationChannels; ++c) {
+    EXPECT_EQ(rig.cyclist().appliedCommand().channels[c].current_mA, 0.0) << c;
+  }
+  EXPECT_FALSE(rig.clearSafetyStop());
+}
+
 TEST(VirtualRig, LostDeviceCannotBeCleared) {
   auto made = VirtualRig::create(fes::Setup{}, "typical", {});
   ASSERT_TRUE(made) << made.error();
