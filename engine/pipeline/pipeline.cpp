@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "rl/pattern_extraction.h"
-#include "rl/sac.h"
 
 namespace fes::pipeline {
 
@@ -224,15 +223,10 @@ Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOp
   // model or at the rider's cadence) lets a policy that leans on a(t-1) stretch its own
   // windows; measured over riders 1-10 (CQL.md): -22.5 % (at cadence), -17.2 % (model),
   // -14.7 % (states) at CQL weight 0.5
-  auto agent = rl::SacAgent::deserialize(out.finetune.agent);
-  if (!agent) return Error{"pipeline: fine-tuned agent: " + agent.error()};
-  std::mt19937_64 unused(0);
-  const rl::SacAgent& a = agent.value();
-  const rl::Policy policy = [&](const float* state, float* action) {
-    a.act(state, action, true, unused);
-  };
-  out.fine_tuned = rl::extractPatternOnStates(policy, options.muscles, out.transitions);
-  out.fine_tuned.pattern.name = "fine-tuned";
+  auto extracted =
+      rl::fineTunedPatternOnStates(out.finetune.agent, options.muscles, out.transitions);
+  if (!extracted) return Error{"pipeline: " + extracted.error()};
+  out.fine_tuned = std::move(extracted).value();
   out.timings.finetune_s = secondsSince(t0);
   report(options, Stage::finetuning, 1.0, "fine-tuned pattern extracted");
 

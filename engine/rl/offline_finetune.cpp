@@ -119,22 +119,47 @@ Result<OfflineFineTuneResult> fineTuneOffline(const std::string& sac_agent_blob,
   return result;
 }
 
+namespace {
+
+// The fine-tuned agent of a blob, checked to drive `muscles` muscles.
+Result<SacAgent> loadFineTunedAgent(std::string_view agent_blob, int muscles) {
+  auto loaded = SacAgent::deserialize(agent_blob);
+  if (!loaded) return Error{"fine-tuned agent: " + loaded.error()};
+  if (loaded->config().action_dim != muscles || loaded->config().state_dim != 3 + muscles) {
+    return Error{"fine-tuned agent: drives " + std::to_string(loaded->config().action_dim) +
+                 " muscles, the environment " + std::to_string(muscles)};
+  }
+  return loaded;
+}
+
+}  // namespace
+
 Result<ExtractedPattern> fineTunedPattern(std::string_view agent_blob, const CyclingModel& model,
                                           const CyclingEnvConfig& env_config,
                                           const ExtractionOptions& options) {
-  auto loaded = SacAgent::deserialize(agent_blob);
-  if (!loaded) return Error{"fine-tuned agent: " + loaded.error()};
+  auto loaded = loadFineTunedAgent(agent_blob, env_config.muscles);
+  if (!loaded) return Error{loaded.error()};
   const SacAgent agent = std::move(loaded).value();
-  if (agent.config().action_dim != env_config.muscles ||
-      agent.config().state_dim != 3 + env_config.muscles) {
-    return Error{"fine-tuned agent: drives " + std::to_string(agent.config().action_dim) +
-                 " muscles, the environment " + std::to_string(env_config.muscles)};
-  }
   std::mt19937_64 unused(0);  // deterministic actions draw nothing
   const Policy policy = [&](const float* state, float* action) {
     agent.act(state, action, true, unused);
   };
   ExtractedPattern extracted = extractPattern(model, env_config, policy, options);
+  extracted.pattern.name = "fine-tuned";
+  return extracted;
+}
+
+Result<ExtractedPattern> fineTunedPatternOnStates(std::string_view agent_blob, int muscles,
+                                                  const std::vector<LegTransition>& transitions,
+                                                  const ExtractionOptions& options) {
+  auto loaded = loadFineTunedAgent(agent_blob, muscles);
+  if (!loaded) return Error{loaded.error()};
+  const SacAgent agent = std::move(loaded).value();
+  std::mt19937_64 unused(0);  // deterministic actions draw nothing
+  const Policy policy = [&](const float* state, float* action) {
+    agent.act(state, action, true, unused);
+  };
+  ExtractedPattern extracted = extractPatternOnStates(policy, muscles, transitions, options);
   extracted.pattern.name = "fine-tuned";
   return extracted;
 }

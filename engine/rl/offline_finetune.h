@@ -74,4 +74,10 @@ Result<ExtractedPattern> fineTunedPattern(std::string_view agent_blob, const Cyc
                                           const CyclingEnvConfig& env_config,
                                           const ExtractionOptions& options = {});
 
+// The same agent thresholded on the recorded states themselves (extractPatternOnStates,
+// a(t-1) as the rider got it): what the pipeline uses (CQL.md, "Sim-to-real study").
+Result<ExtractedPattern> fineTunedPatternOnStates(std::string_view agent_blob, int muscles,
+                                                  const std::vector<LegTransition>& transitions,
+                                                  const ExtractionOptions& options = {});
+
 }  // namespace fes::rl

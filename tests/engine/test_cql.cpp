@@ -554,6 +554,25 @@ TEST(OfflineFineTune, FineTunedPatternIsTheSameThresholdExtraction) {
   EXPECT_NE(wrong.error().find("muscles"), std::string::npos) << wrong.error();
 }
 
+TEST(OfflineFineTune, FineTunedPatternOnStatesIsTheSameExtractionOnTheRecordedStates) {
+  SacConfig config;
+  config.seed = 2;
+  const SacAgent agent(config);
+  std::mt19937_64 rng(4);
+  const auto states = randomTransitions(400, 5, 2, rng);
+  auto extracted = fineTunedPatternOnStates(agent.serialize(), 2, states);
+  ASSERT_TRUE(extracted) << extracted.error();
+  std::mt19937_64 unused(0);
+  const Policy policy = [&](const float* s, float* a) { agent.act(s, a, true, unused); };
+  const ExtractedPattern direct = extractPatternOnStates(policy, 2, states);
+  EXPECT_EQ(extracted->pattern.name, "fine-tuned");
+  EXPECT_EQ(extracted->pattern.muscles, direct.pattern.muscles);
+  EXPECT_EQ(extracted->curve.intensity, direct.curve.intensity);
+  const auto wrong = fineTunedPatternOnStates(agent.serialize(), 3, states);
+  ASSERT_FALSE(wrong);
+  EXPECT_NE(wrong.error().find("muscles"), std::string::npos) << wrong.error();
+}
+
 // ---- allocation-free updates ----------------------------------------------------------------
 
 #if defined(FES_COUNT_ALLOCATIONS)
