@@ -127,8 +127,7 @@ int runHeadlessCommand(const QStringList& arguments) {
             << ", rider: " << rig.value()->describe() << "\n";
   std::map<pipeline::Stage, std::unique_ptr<ProgressBar>> bars;
   pipeline::Stage current = pipeline::Stage::model;
-  const auto stage_t0 = std::chrono::steady_clock::now();
-  auto stage_start = stage_t0;
+  auto stage_start = std::chrono::steady_clock::now();
   options.progress = [&](pipeline::Stage stage, double fraction, const std::string& message) {
     if (stage == pipeline::Stage::done) return;
     if (stage != current) {
