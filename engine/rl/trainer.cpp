@@ -114,7 +114,7 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
         ExtractedPattern candidate = extractPattern(model, env_config, policy);
         PatternScore score;
         if (!candidate.pattern.muscles.empty()) {
-          score = evaluatePattern(model, candidate.pattern, options.selection);
+          score = evaluatePattern(model, candidate.pattern, options.selection, options.threads);
         }
         const PatternScore& kept = result.selected_score;
         const bool better =

@@ -3,7 +3,8 @@
 // customised model, episodes of 100 steps from a random crank angle at zero cadence,
 // updates at the end of each episode, a deterministic test every 5 episodes, and a
 // plateau rule to stop. The best tested policy is turned into an ON/OFF pattern.
-// Runs on the calling thread; report progress and honour cancellation.
+// SAC runs on the calling thread; only the selection rides of a candidate pattern use
+// `threads` (the result does not depend on it). Reports progress, honours cancellation.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -40,6 +41,7 @@ struct TrainingOptions {
   // policy, so that is what is compared.
   double candidate_fraction = 0.9;
   EvaluationProtocol selection{};
+  int threads = 2;  // for the selection rides
   std::function<void(int episode, int max_episodes, double episode_return, double best_test_return,
                      double elapsed_s)>
       progress;

@@ -10,13 +10,13 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <map>
 #include <random>
 #include <stdexcept>
-#include <thread>
 #include <vector>
+
+#include "core/parallel.h"
 
 namespace fes {
 
@@ -58,29 +58,6 @@ Pattern toPattern(const Point& p, int muscles) {
                                static_cast<double>(wrap360(p.on[i] + p.width[i])), 1.0});
   }
   return pattern;
-}
-
-// Runs task(i) for i in [0, count) on up to `threads` threads (the caller is one of them).
-template <class Task>
-void runParallel(int count, int threads, const Task& task) {
-  const int workers = std::max(1, std::min(threads, count));
-  std::atomic<int> next{0};
-  std::vector<std::exception_ptr> errors(workers);
-  auto work = [&](int worker) {
-    try {
-      for (int i = next++; i < count; i = next++) task(i);
-    } catch (...) {
-      errors[worker] = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(workers - 1);
-  for (int w = 1; w < workers; ++w) pool.emplace_back(work, w);
-  work(0);
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
 }
 
 // Evaluates candidates with the search protocol, in parallel, within the budget; memoises

@@ -1,20 +1,24 @@
 #include "sim/evaluate.h"
 
+#include "core/parallel.h"
+
 namespace fes {
 
 PatternScore evaluatePattern(const CyclingModel& model, const Pattern& pattern,
-                             const EvaluationProtocol& protocol) {
+                             const EvaluationProtocol& protocol, int threads) {
   PatternScore score;
   score.rides = protocol.start_angles;
-  double sum = 0.0;
-  for (int k = 0; k < protocol.start_angles; ++k) {
+  score.per_start.resize(static_cast<size_t>(std::max(0, protocol.start_angles)));
+  runParallel(protocol.start_angles, threads, [&](int k) {
     SimulationOptions o;
     o.seconds = protocol.seconds;
     o.start_crank_deg = 360.0 * k / protocol.start_angles;
-    const SimulationSummary s = simulatePattern(model, pattern, o);
+    score.per_start[static_cast<size_t>(k)] = simulatePattern(model, pattern, o);
+  });
+  double sum = 0.0;  // in start order, whatever the thread count
+  for (const SimulationSummary& s : score.per_start) {
     sum += s.mean_rpm;
     if (s.revolutions >= protocol.min_revolutions) ++score.rides_cycling;
-    score.per_start.push_back(s);
   }
   score.mean_rpm = protocol.start_angles > 0 ? sum / protocol.start_angles : 0.0;
   return score;

@@ -21,7 +21,9 @@ struct PatternScore {
   std::vector<SimulationSummary> per_start;
 };
 
+// The rides are independent; `threads` > 1 rides them in parallel (the model is
+// immutable and shared). The score does not depend on the thread count.
 PatternScore evaluatePattern(const CyclingModel& model, const Pattern& pattern,
-                             const EvaluationProtocol& protocol = {});
+                             const EvaluationProtocol& protocol = {}, int threads = 1);
 
 }  // namespace fes

@@ -1,6 +1,6 @@
 // The direct-search baseline (engine/search): it beats the hand-found default pattern,
 // is deterministic for any thread count, handles three muscles and cancellation, and
-// produces valid (wrapping) patterns.
+// produces valid (wrapping) patterns; pattern evaluation is the same on any thread count.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -204,6 +204,30 @@ TEST(DirectSearch, NarrowWidthRangeIsRespectedAndBadOptionsAreRejected) {
   bad.min_width_deg = 200.0;
   bad.max_width_deg = 100.0;
   EXPECT_THROW(fes::directSearchPattern(model, bad), std::invalid_argument);
+}
+
+// 7. Pattern evaluation (the yardstick both the search and the trainer use) rides its
+// start angles in parallel on request; every ride and the score are bit-identical to the
+// serial evaluation, in start order.
+TEST(PatternEvaluation, ParallelRidesEqualSerialRidesExactly) {
+  const auto& model = defaultModel();
+  const auto hand = fes::loadPattern(std::string(FES_RESOURCES_DIR) + "/patterns/default.json");
+  ASSERT_TRUE(hand) << hand.error();
+  const fes::EvaluationProtocol protocol{5, 4.0, 2.0};  // odd count: uneven split over threads
+  const fes::PatternScore serial = fes::evaluatePattern(model, hand.value(), protocol, 1);
+  for (const int threads : {2, 3, 8}) {
+    const fes::PatternScore parallel = fes::evaluatePattern(model, hand.value(), protocol, threads);
+    EXPECT_EQ(parallel.mean_rpm, serial.mean_rpm) << threads << " threads";
+    EXPECT_EQ(parallel.rides_cycling, serial.rides_cycling);
+    ASSERT_EQ(parallel.per_start.size(), 5u);
+    for (size_t k = 0; k < 5; ++k) {
+      EXPECT_EQ(parallel.per_start[k].mean_rpm, serial.per_start[k].mean_rpm) << k;
+      EXPECT_EQ(parallel.per_start[k].revolutions, serial.per_start[k].revolutions) << k;
+    }
+  }
+  // rides start 72 deg apart from 0 deg, so they differ (the order is the start order)
+  EXPECT_NE(serial.per_start[0].mean_rpm, serial.per_start[1].mean_rpm);
+  EXPECT_GT(serial.mean_rpm, 20.0);
 }
 
 }  // namespace
