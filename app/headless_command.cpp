@@ -42,7 +42,8 @@ int runHeadlessCommand(const QStringList& arguments) {
   const QCommandLineOption out_opt("out", "Output folder.", "DIR", "fescycle-report");
   const QCommandLineOption assist_opt("assisted-start",
                                       "Start every session with an assisting push (discarded).");
-  const QCommandLineOption episodes_opt("max-episodes", "SAC episode budget, 10-2000.", "N", "150");
+  const QCommandLineOption episodes_opt("max-episodes", "SAC episode budget, 10-2000.", "N",
+                                        QString::number(rl::TrainingOptions{}.max_episodes));
   const QCommandLineOption finetune_opt(
       "finetune-steps", "CQL gradient steps, 10-100000.", "N",
       QString::number(rl::OfflineFineTuneOptions{}.gradient_steps));
@@ -68,7 +69,7 @@ int runHeadlessCommand(const QStringList& arguments) {
   std::uint64_t seed = 1;
   if (auto e = parseMuscles(parser.value(muscles_opt), &muscles); !e.empty()) return invalid(e);
   if (auto e = parseSeed(parser.value(seed_opt), &seed); !e.empty()) return invalid(e);
-  double beta = 1.0, episodes = 150, finetune_steps = 0, evaluation_s = 30.0;
+  double beta = 1.0, episodes = rl::TrainingOptions{}.max_episodes, finetune_steps = 0, evaluation_s = 30.0;
   if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
     return invalid("--beta = " + parser.value(beta_opt).toStdString() +
                    " is outside the allowed range [0, 10]");

@@ -36,8 +36,10 @@ int runStudyCommand(const QStringList& arguments) {
   const QCommandLineOption seed_opt("seed", "First seed; case k uses seed + k.", "N", "1");
   const QCommandLineOption limit_opt("limit", "Use only the first N setups (sorted by name).", "N",
                                      "10");
+  const QCommandLineOption beta_opt("beta", "Action penalty weight of the reward, 0-10.", "B",
+                                     "1");
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
-  parser.addOptions({setups_opt, muscles_opt, seed_opt, limit_opt, out_opt});
+  parser.addOptions({setups_opt, muscles_opt, seed_opt, limit_opt, beta_opt, out_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::cout << parser.helpText().toStdString();
@@ -59,6 +61,10 @@ int runStudyCommand(const QStringList& arguments) {
   bool ok = false;
   options.seed = parser.value(seed_opt).toULongLong(&ok);
   if (!ok) return invalid("--seed = " + parser.value(seed_opt).toStdString() + " is not a number");
+  if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &options.beta)) {
+    return invalid("--beta = " + parser.value(beta_opt).toStdString() +
+                   " is outside the allowed range [0, 10]");
+  }
   const int limit = parser.value(limit_opt).toInt(&ok);
   if (!ok || limit < 1 || limit > 1000) {
     return invalid("--limit = " + parser.value(limit_opt).toStdString() +
@@ -120,6 +126,7 @@ int runStudyCommand(const QStringList& arguments) {
   if (parser.isSet(out_opt)) {
     nlohmann::ordered_json j;
     j["format"] = "fescycle.robustness/1";
+    j["beta"] = options.beta;
     j["cases"] = table;
     j["passed"] = passed;
     const std::string error =

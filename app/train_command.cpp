@@ -43,7 +43,8 @@ int runTrainCommand(const QStringList& arguments) {
   const QCommandLineOption muscles_opt = musclesOption();
   const QCommandLineOption seed_opt = seedOption();
   const QCommandLineOption beta_opt("beta", "Action penalty weight, 0-10.", "B", "1");
-  const QCommandLineOption episodes_opt("max-episodes", "Episode budget, 10-2000.", "N", "150");
+  const QCommandLineOption episodes_opt("max-episodes", "Episode budget, 10-2000.", "N",
+                                        QString::number(rl::TrainingOptions{}.max_episodes));
   const QCommandLineOption out_opt("out", "Output folder (created if needed).", "DIR");
   parser.addOptions({setup_opt, muscles_opt, seed_opt, beta_opt, episodes_opt, out_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());

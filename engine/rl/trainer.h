@@ -22,11 +22,14 @@ struct TrainingOptions {
   int muscles = 2;
   double beta = 1.0;
   uint64_t seed = 1;
-  int max_episodes = 150;
+  int max_episodes = 250;
   // plateau rule: stop once `plateau_tests` consecutive tests (every `test_every`
   // episodes) have not raised the best test return by more than `plateau_tolerance`
-  // (relative), and at least `min_episodes` have run
-  int min_episodes = 25;
+  // (relative), and at least `min_episodes` have run. The test return plateaus after
+  // 50-110 episodes, but the thresholded pattern the rider gets keeps improving until
+  // about 150 (20 study cases, beta 1: median cadence ratio to the direct search 0.81
+  // with at least 25 episodes, 0.88 with 150, 0.88 with 300), hence the floor of 150.
+  int min_episodes = 150;
   int test_every = 5;
   int plateau_tests = 4;
   double plateau_tolerance = 0.02;

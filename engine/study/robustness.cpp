@@ -25,6 +25,7 @@ std::vector<RobustnessCase> runRobustnessStudy(const std::vector<Setup>& setups,
       rl::TrainingOptions train;
       train.muscles = muscles;
       train.seed = c.seed;
+      train.beta = options.beta;
       train.max_episodes = options.max_episodes;
       train.cancel = options.cancel;
       const rl::TrainingResult trained = rl::trainModelBasedPattern(model.value(), train);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pattern/pattern.h"
+#include "rl/trainer.h"
 #include "setup/setup.h"
 #include "sim/evaluate.h"
 
@@ -34,7 +35,8 @@ struct RobustnessCase {
 struct RobustnessOptions {
   std::vector<int> muscle_settings{2, 3};
   uint64_t seed = 1;  // case k uses seed + k
-  int max_episodes = 150;
+  double beta = rl::TrainingOptions{}.beta;  // the reward's action penalty weight
+  int max_episodes = rl::TrainingOptions{}.max_episodes;
   int search_evaluations = 300;
   std::function<void(const RobustnessCase&, int done, int total)> progress;
   const std::atomic<bool>* cancel = nullptr;

@@ -61,9 +61,9 @@ TEST(Trainer, CancellationStopsPromptly) {
 
 // The reduced robustness study (first two cases of `fescycle study robustness`, same
 // seeds): the learned pattern starts from all 8 angles. The issue's target of 90 % of
-// the direct-search baseline's cadence is NOT met yet (measured 0.876 and 0.818 here;
-// the baseline rides much wider windows, see the issue note); this guards the present
-// level, 75 %, against regressions.
+// the direct-search baseline's cadence is met for two muscles (0.906) but NOT for three
+// (0.819; at beta 1 the learned windows stay narrower, see the issue note); this guards
+// the present level, 78 %, against regressions.
 TEST(RobustnessStudy, DefaultSetupLearnedPatternsStartEverywhereAndKeepTheirLevel) {
   fes::study::RobustnessOptions o;
   const auto cases = fes::study::runRobustnessStudy({fes::Setup{}}, o);
@@ -75,7 +75,7 @@ TEST(RobustnessStudy, DefaultSetupLearnedPatternsStartEverywhereAndKeepTheirLeve
         c.setup_name.c_str(), c.muscles, c.learned_score.mean_rpm, c.learned_score.rides_cycling,
         c.baseline_score.mean_rpm, c.ratio(), c.episodes, c.train_wall_s);
     EXPECT_EQ(c.learned_score.rides_cycling, 8) << c.muscles;
-    EXPECT_GE(c.ratio(), 0.75) << c.muscles;
+    EXPECT_GE(c.ratio(), 0.78) << c.muscles;
   }
 }
 
