@@ -2,7 +2,8 @@
 // Learning the model-based pattern (paper, "RL problem formulation"): SAC on the
 // customised model, episodes of 100 steps from a random crank angle at zero cadence,
 // updates at the end of each episode, a deterministic test every 5 episodes, and a
-// plateau rule to stop. The best tested policy is turned into an ON/OFF pattern.
+// plateau rule to stop. The best tested policy is turned into an ON/OFF pattern
+// (rules, measurements and what limits the result: rl/TRAINING.md).
 // SAC runs on the calling thread; only the selection rides of a candidate pattern use
 // `threads` (the result does not depend on it). Reports progress, honours cancellation.
 #include <atomic>
