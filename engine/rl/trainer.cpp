@@ -105,7 +105,9 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
         ++stale_tests;
       }
       if (test > best_test) best_test = test;
-      if (test >= options.candidate_fraction * best_test) {
+      // within the fraction of the best, measured on |best| so that the best test is
+      // always a candidate, also when returns are negative (penalty above cadence)
+      if (test >= best_test - (1.0 - options.candidate_fraction) * std::abs(best_test)) {
         const auto t_select = Clock::now();
         std::mt19937_64 unused(0);
         const Policy policy = [&](const float* state, float* action) {

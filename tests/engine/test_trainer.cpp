@@ -2,6 +2,7 @@
 // runs in CI (the first cases of `fescycle study robustness`, same seeds).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "rl/trainer.h"
@@ -45,6 +46,20 @@ TEST(Trainer, RecordsEpisodesTestsAndStopsOnItsBudgetOrPlateau) {
   EXPECT_GT(r.update_s, 0.0);
   EXPECT_GT(r.simulation_s, 0.0);
   for (double v : r.episode_returns) EXPECT_TRUE(std::isfinite(v));
+}
+
+// With a penalty far above the cadence every return is negative; the best tested
+// policy must still be kept (a relative "within 90 % of the best" once excluded it).
+TEST(Trainer, KeepsTheBestTestedPolicyWhenReturnsAreNegative) {
+  fes::rl::TrainingOptions o;
+  o.beta = 10.0;
+  o.max_episodes = 10;
+  o.min_episodes = 10;
+  const auto r = fes::rl::trainModelBasedPattern(model(), o);
+  ASSERT_EQ(r.test_returns.size(), 2u);
+  EXPECT_LT(std::max(r.test_returns[0], r.test_returns[1]), 0.0);
+  EXPECT_FALSE(r.agent.empty());
+  EXPECT_TRUE(r.selected_episode == 5 || r.selected_episode == 10) << r.selected_episode;
 }
 
 TEST(Trainer, CancellationStopsPromptly) {
