@@ -133,4 +133,22 @@ TEST(CliTrain, InvalidArgumentsExitWithTwoAndWriteNothing) {
   EXPECT_EQ(run("train").exit_code, 2);  // --out is required
 }
 
+// The robustness study rejects bad options before any training: exit 2, the option and
+// its allowed range named, no table file.
+TEST(CliStudy, InvalidRobustnessOptionsExitWithTwoAndWriteNothing) {
+  const fs::path out = scratch("study_bad.json");
+  fs::remove(out);
+  for (const char* bad : {"--beta 11", "--beta -0.5", "--beta x", "--limit 0", "--muscles 4",
+                          "--seed x"}) {
+    const CliRun r = run(std::string("study robustness ") + bad + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(r.err.find(option), std::string::npos) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+  const CliRun beta = run("study robustness --beta 11");
+  EXPECT_NE(beta.err.find("[0, 10]"), std::string::npos) << beta.err;
+  EXPECT_EQ(run("study nonsense").exit_code, 2);
+}
+
 }  // namespace
