@@ -69,7 +69,8 @@ int runHeadlessCommand(const QStringList& arguments) {
   std::uint64_t seed = 1;
   if (auto e = parseMuscles(parser.value(muscles_opt), &muscles); !e.empty()) return invalid(e);
   if (auto e = parseSeed(parser.value(seed_opt), &seed); !e.empty()) return invalid(e);
-  double beta = 1.0, episodes = rl::TrainingOptions{}.max_episodes, finetune_steps = 0, evaluation_s = 30.0;
+  double beta = 1.0, episodes = rl::TrainingOptions{}.max_episodes, finetune_steps = 0,
+         evaluation_s = 30.0;
   if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
     return invalid("--beta = " + parser.value(beta_opt).toStdString() +
                    " is outside the allowed range [0, 10]");

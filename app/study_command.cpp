@@ -36,8 +36,7 @@ int runStudyCommand(const QStringList& arguments) {
   const QCommandLineOption seed_opt("seed", "First seed; case k uses seed + k.", "N", "1");
   const QCommandLineOption limit_opt("limit", "Use only the first N setups (sorted by name).", "N",
                                      "10");
-  const QCommandLineOption beta_opt("beta", "Action penalty weight of the reward, 0-10.", "B",
-                                     "1");
+  const QCommandLineOption beta_opt("beta", "Action penalty weight of the reward, 0-10.", "B", "1");
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
   parser.addOptions({setups_opt, muscles_opt, seed_opt, limit_opt, beta_opt, out_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());

@@ -34,7 +34,7 @@ struct RobustnessCase {
 
 struct RobustnessOptions {
   std::vector<int> muscle_settings{2, 3};
-  uint64_t seed = 1;  // case k uses seed + k
+  uint64_t seed = 1;                         // case k uses seed + k
   double beta = rl::TrainingOptions{}.beta;  // the reward's action penalty weight
   int max_episodes = rl::TrainingOptions{}.max_episodes;
   int search_evaluations = 300;
