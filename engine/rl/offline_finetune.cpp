@@ -140,10 +140,7 @@ Result<ExtractedPattern> fineTunedPattern(std::string_view agent_blob, const Cyc
   auto loaded = loadFineTunedAgent(agent_blob, env_config.muscles);
   if (!loaded) return Error{loaded.error()};
   const SacAgent agent = std::move(loaded).value();
-  std::mt19937_64 unused(0);  // deterministic actions draw nothing
-  const Policy policy = [&](const float* state, float* action) {
-    agent.act(state, action, true, unused);
-  };
+  const Policy policy = deterministicPolicy(agent);
   ExtractedPattern extracted = extractPattern(model, env_config, policy, options);
   extracted.pattern.name = "fine-tuned";
   return extracted;
@@ -155,10 +152,7 @@ Result<ExtractedPattern> fineTunedPatternOnStates(std::string_view agent_blob, i
   auto loaded = loadFineTunedAgent(agent_blob, muscles);
   if (!loaded) return Error{loaded.error()};
   const SacAgent agent = std::move(loaded).value();
-  std::mt19937_64 unused(0);  // deterministic actions draw nothing
-  const Policy policy = [&](const float* state, float* action) {
-    agent.act(state, action, true, unused);
-  };
+  const Policy policy = deterministicPolicy(agent);
   ExtractedPattern extracted = extractPatternOnStates(policy, muscles, transitions, options);
   extracted.pattern.name = "fine-tuned";
   return extracted;

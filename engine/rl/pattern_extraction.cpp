@@ -3,8 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 namespace fes::rl {
+
+Policy deterministicPolicy(const SacAgent& agent) {
+  // a deterministic act() draws nothing; the generator only fills the signature
+  return [&agent, unused = std::mt19937_64(0)](const float* state, float* action) mutable {
+    agent.act(state, action, true, unused);
+  };
+}
+
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;

@@ -10,11 +10,16 @@
 
 #include "pattern/pattern.h"
 #include "rl/cycling_env.h"
+#include "rl/sac.h"
 
 namespace fes::rl {
 
 // Deterministic policy: state (stateDim floats) -> action (actionDim floats in [0, 1]).
 using Policy = std::function<void(const float* state, float* action)>;
+
+// The deterministic policy of `agent` (sigmoid of the mean; draws no noise). The agent
+// must outlive the Policy, and like the agent it serves one thread at a time.
+Policy deterministicPolicy(const SacAgent& agent);
 
 struct PolicyCurve {
   int bins = 72;  // 5-degree bins, bin b covers [5b, 5b + 5) deg of right-crank angle

@@ -109,11 +109,7 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
       // always a candidate, also when returns are negative (penalty above cadence)
       if (test >= best_test - (1.0 - options.candidate_fraction) * std::abs(best_test)) {
         const auto t_select = Clock::now();
-        std::mt19937_64 unused(0);
-        const Policy policy = [&](const float* state, float* action) {
-          agent.act(state, action, true, unused);
-        };
-        ExtractedPattern candidate = extractPattern(model, env_config, policy);
+        ExtractedPattern candidate = extractPattern(model, env_config, deterministicPolicy(agent));
         PatternScore score;
         if (!candidate.pattern.muscles.empty()) {
           score = evaluatePattern(model, candidate.pattern, options.selection, options.threads);
