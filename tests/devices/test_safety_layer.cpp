@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/shipped_resources.h"
 #include "rl/rng.h"
 #include "safety/safety_layer.h"
 #include "virtual_cyclist/virtual_cyclist.h"
@@ -424,17 +425,9 @@ TEST(SafetyLayer, InvalidLimitsAreRefusedWithTheFieldNamed) {
 
 // --- with the virtual cyclist --------------------------------------------------------
 
-fes::Setup defaultSetup() {
-  auto s = fes::loadSetup(std::string(FES_RESOURCES_DIR) + "/setups/default.json");
-  EXPECT_TRUE(s) << s.error();
-  return s.value();
-}
+fes::Setup defaultSetup() { return fes::testing::shippedDefaultSetup(); }
 
-fes::Pattern defaultPattern() {
-  auto p = fes::loadPattern(std::string(FES_RESOURCES_DIR) + "/patterns/default.json");
-  EXPECT_TRUE(p) << p.error();
-  return p.value();
-}
+fes::Pattern defaultPattern() { return fes::testing::shippedDefaultPattern(); }
 
 struct Rig {
   std::unique_ptr<fes::devices::VirtualCyclist> rider;

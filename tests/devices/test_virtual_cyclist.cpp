@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/shipped_resources.h"
 #include "safety/safety_layer.h"
 #include "sim/simulate.h"
 #include "virtual_cyclist/virtual_cyclist.h"
@@ -26,17 +27,9 @@ namespace session = fes::session;
 
 constexpr double kUpdate_s = 0.025;  // the stimulator update period of a session
 
-fes::Setup defaultSetup() {
-  auto s = fes::loadSetup(std::string(FES_RESOURCES_DIR) + "/setups/default.json");
-  EXPECT_TRUE(s) << s.error();
-  return s.value();
-}
+fes::Setup defaultSetup() { return fes::testing::shippedDefaultSetup(); }
 
-fes::Pattern defaultPattern() {
-  auto p = fes::loadPattern(std::string(FES_RESOURCES_DIR) + "/patterns/default.json");
-  EXPECT_TRUE(p) << p.error();
-  return p.value();
-}
+fes::Pattern defaultPattern() { return fes::testing::shippedDefaultPattern(); }
 
 std::unique_ptr<VirtualCyclist> cyclistFor(const RiderTruth& truth) {
   auto c = VirtualCyclist::create(defaultSetup(), truth);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "../support/shipped_resources.h"
 #include "session/session_runner.h"
 #include "sim/simulate.h"
 #include "virtual_rig/virtual_rig.h"
@@ -11,9 +12,7 @@
 namespace fes::devices {
 namespace {
 
-Pattern defaultPattern() {
-  return loadPattern(std::string(FES_RESOURCES_DIR) + "/patterns/default.json").value();
-}
+fes::Pattern defaultPattern() { return fes::testing::shippedDefaultPattern(); }
 
 double meanAfter(const session::Recording& r, double from_s) {
   double sum = 0.0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "../support/shipped_resources.h"
 #include "model/cycling_state.h"
 #include "session/session_runner.h"
 #include "session/transitions.h"
@@ -62,9 +63,7 @@ const CyclingModel& defaultModel() {
   return m;
 }
 
-Pattern defaultPattern() {
-  return loadPattern(std::string(FES_RESOURCES_DIR) + "/patterns/default.json").value();
-}
+fes::Pattern defaultPattern() { return fes::testing::shippedDefaultPattern(); }
 
 TEST(SessionRunner, PerfectRigRidesLikeTheSimulator) {
   for (double start : {0.0, 135.0}) {
