@@ -47,9 +47,12 @@ int runHeadlessCommand(const QStringList& arguments) {
   const QCommandLineOption finetune_opt(
       "finetune-steps", "CQL gradient steps, 10-100000.", "N",
       QString::number(rl::OfflineFineTuneOptions{}.gradient_steps));
-  const QCommandLineOption cql_weight_opt("cql-weight",
-                                          "Weight of CQL's conservative term, 0-100 (0 = SAC).",
-                                          "W", QString::number(rl::CqlConfig{}.weight));
+  const QCommandLineOption cql_weight_opt(
+      "cql-weight", "Weight of CQL's conservative term, 0-100 (0 = SAC).", "W",
+      QString::number(rl::OfflineFineTuneOptions{}.cql.weight));
+  const QCommandLineOption return_steps_opt(
+      "return-steps", "Steps of the fine-tuning's multi-step returns, 1-200.", "M",
+      QString::number(rl::OfflineFineTuneOptions{}.return_steps));
   const QCommandLineOption evaluation_opt("evaluation-seconds",
                                           "Length of each evaluation, 5-600 s.", "S", "30");
   const QCommandLineOption discard_opt(
@@ -62,7 +65,7 @@ int runHeadlessCommand(const QStringList& arguments) {
                                    "FILE.csv");
   parser.addOptions({headless_opt, setup_opt, muscles_opt, seed_opt, beta_opt, cyclist_opt, out_opt,
                      assist_opt, episodes_opt, finetune_opt, evaluation_opt, svg_only_opt, emg_opt,
-                     cql_weight_opt});
+                     cql_weight_opt, return_steps_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
 
   int muscles = 2;
@@ -90,6 +93,12 @@ int runHeadlessCommand(const QStringList& arguments) {
     return invalid("--cql-weight = " + parser.value(cql_weight_opt).toStdString() +
                    " is outside the allowed range [0, 100]");
   }
+  double return_steps = 1;
+  if (!parseBoundedNumber(parser.value(return_steps_opt), 1, 200, &return_steps) ||
+      return_steps != std::floor(return_steps)) {
+    return invalid("--return-steps = " + parser.value(return_steps_opt).toStdString() +
+                   " is not a whole number in [1, 200]");
+  }
   if (!parseBoundedNumber(parser.value(evaluation_opt), 5.0, 600.0, &evaluation_s)) {
     return invalid("--evaluation-seconds = " + parser.value(evaluation_opt).toStdString() +
                    " is outside the allowed range [5, 600] s");
@@ -111,6 +120,7 @@ int runHeadlessCommand(const QStringList& arguments) {
   options.finetune.gradient_steps = static_cast<int>(finetune_steps);
   options.evaluation_s = evaluation_s;
   options.finetune.cql.weight = cql_weight;
+  options.finetune.return_steps = static_cast<int>(return_steps);
   options.session.assisted_start = parser.isSet(assist_opt);
   options.transitions.discard_start_up = parser.isSet(discard_opt);
   if (parser.isSet(emg_opt)) {

@@ -41,14 +41,21 @@ int runSimToRealStudy(const QStringList& arguments) {
   const QCommandLineOption first_opt("first-rider", "Seed of the first rider.", "N", "1");
   const QCommandLineOption steps_opt("finetune-steps", "CQL gradient steps, 10-100000.", "N",
                                      QString::number(rl::OfflineFineTuneOptions{}.gradient_steps));
+  const QCommandLineOption weight_opt("cql-weight",
+                                      "Weight of CQL's conservative term, 0-100 (0 = SAC).", "W",
+                                      QString::number(rl::OfflineFineTuneOptions{}.cql.weight));
+  const QCommandLineOption return_steps_opt(
+      "return-steps", "Steps of the fine-tuning's multi-step returns, 1-200.", "M",
+      QString::number(rl::OfflineFineTuneOptions{}.return_steps));
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
-  parser.addOptions({setup_opt, muscles_opt, seed_opt, riders_opt, first_opt, steps_opt, out_opt});
+  parser.addOptions({setup_opt, muscles_opt, seed_opt, riders_opt, first_opt, steps_opt, weight_opt,
+                     return_steps_opt, out_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::cout << parser.helpText().toStdString();
     return kExitOk;
   }
-  double muscles = 2, seed = 1, riders = 10, first = 1, steps = 0;
+  double muscles = 2, seed = 1, riders = 10, first = 1, steps = 0, weight = 0, return_steps = 0;
   if (!parseBoundedNumber(parser.value(muscles_opt), 2, 3, &muscles) ||
       muscles != std::floor(muscles)) {
     return invalid("--muscles must be 2 or 3");
@@ -65,6 +72,13 @@ int runSimToRealStudy(const QStringList& arguments) {
   if (!parseBoundedNumber(parser.value(steps_opt), 10, 100000, &steps)) {
     return invalid("--finetune-steps is outside the allowed range [10, 100000]");
   }
+  if (!parseBoundedNumber(parser.value(weight_opt), 0.0, 100.0, &weight)) {
+    return invalid("--cql-weight is outside the allowed range [0, 100]");
+  }
+  if (!parseBoundedNumber(parser.value(return_steps_opt), 1, 200, &return_steps) ||
+      return_steps != std::floor(return_steps)) {
+    return invalid("--return-steps is not a whole number in [1, 200]");
+  }
   const std::string setup_path = parser.value(setup_opt).toStdString();
   const auto setup = loadSetup(setup_path);
   if (!setup) return invalid(setup.error());
@@ -75,6 +89,8 @@ int runSimToRealStudy(const QStringList& arguments) {
   options.muscles = static_cast<int>(muscles);
   options.seed = static_cast<std::uint64_t>(seed);
   options.finetune.gradient_steps = static_cast<int>(steps);
+  options.finetune.cql.weight = weight;
+  options.finetune.return_steps = static_cast<int>(return_steps);
   rl::TrainingOptions training = options.training;
   training.muscles = options.muscles;
   training.beta = options.beta;
@@ -94,6 +110,7 @@ int runSimToRealStudy(const QStringList& arguments) {
   nlohmann::ordered_json table = nlohmann::ordered_json::array();
   std::vector<double> gains;
   int wins = 0;
+  std::vector<std::string> not_started;
   for (int k = 0; k < static_cast<int>(riders); ++k) {
     const std::string spec = std::to_string(static_cast<long long>(first) + k);
     auto rig = devices::VirtualRig::create(setup.value(), spec, options.stimulation);
@@ -108,7 +125,10 @@ int runSimToRealStudy(const QStringList& arguments) {
     // a rider the model-based pattern cannot start (< 0.5 RPM) compares nothing: gain 0
     const double gain = pipeline::fineTuningGainPercent(r.value(), 0.5).value_or(0.0);
     gains.push_back(gain);
-    wins += ft > mb ? 1 : 0;
+    // a win needs a ride to compare: riders neither pattern starts (< 0.5 RPM) count as none
+    const bool comparable = std::max(mb, ft) >= 0.5;
+    wins += comparable && ft > mb ? 1 : 0;
+    if (!comparable) not_started.push_back(spec);
     std::printf("%-6s %-10s %6.1f+-%4.1f %6.1f+-%4.1f %+6.1f%%  %-24s %5zu %5.1f\n", spec.c_str(),
                 rig.value()->cyclist().truth().name.c_str(), mb, e[0].sd_rpm, ft, e[1].sd_rpm, gain,
                 compactWindows(r->fine_tuned.pattern).c_str(), r->transitions.size(),
@@ -132,13 +152,22 @@ int runSimToRealStudy(const QStringList& arguments) {
   for (double g : gains) mean_gain += g / static_cast<double>(gains.size());
   std::printf("fine-tuned wins on %d of %zu riders; gain mean %+.1f %%, median %+.1f %%\n", wins,
               gains.size(), mean_gain, median(gains));
+  if (!not_started.empty()) {
+    std::string list;
+    for (const std::string& r : not_started) list += (list.empty() ? "" : ", ") + r;
+    std::printf("no win possible: neither pattern starts rider %s from the evaluation angle\n",
+                list.c_str());
+  }
   if (parser.isSet(out_opt)) {
     nlohmann::ordered_json j;
     j["format"] = "fescycle.sim-to-real/1";
     j["setup"] = setup->name;
     j["model_based"] = nlohmann::ordered_json::parse(toJson(trained.extracted.pattern));
     j["riders"] = table;
+    j["cql_weight"] = weight;
+    j["return_steps"] = static_cast<int>(return_steps);
     j["wins"] = wins;
+    j["riders_not_started"] = not_started;
     j["mean_gain_percent"] = mean_gain;
     const std::string error =
         writeTextFileAtomically(parser.value(out_opt).toStdString(), j.dump(2) + "\n");

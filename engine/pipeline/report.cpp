@@ -41,7 +41,8 @@ std::string reportJson(const PipelineResult& r, const ReportContext& c) {
                    {"evaluation_s", c.options.evaluation_s},
                    {"evaluation_rest_s", c.options.evaluation_rest_s},
                    {"finetune_steps", c.options.finetune.gradient_steps},
-                   {"cql_weight", c.options.finetune.cql.weight}};
+                   {"cql_weight", c.options.finetune.cql.weight},
+                   {"return_steps", c.options.finetune.return_steps}};
   const Evaluation* model_based = findEvaluation(r, "model_based");
   const Evaluation* fine_tuned = findEvaluation(r, "fine_tuned");
   const Evaluation* emg = findEvaluation(r, "emg");

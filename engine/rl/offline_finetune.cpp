@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "rl/multi_step_returns.h"
 #include "rl/replay_buffer.h"
 
 namespace fes::rl {
@@ -62,6 +63,10 @@ Result<OfflineFineTuneResult> fineTuneOffline(const std::string& sac_agent_blob,
     return Error{"fineTuneOffline: gradient_steps = " + std::to_string(options.gradient_steps) +
                  " is outside [1, 10000000]"};
   }
+  if (options.return_steps < 1 || options.return_steps > 200) {
+    return Error{"fineTuneOffline: return_steps = " + std::to_string(options.return_steps) +
+                 " is outside [1, 200]"};
+  }
   if (options.stats_every < 1) {
     return Error{"fineTuneOffline: stats_every = " + std::to_string(options.stats_every) +
                  " must be at least 1"};
@@ -86,11 +91,14 @@ Result<OfflineFineTuneResult> fineTuneOffline(const std::string& sac_agent_blob,
       !problem.empty()) {
     return Error{problem};
   }
-  // the session data as a replay buffer; the 5-s windows end by time limit, not in a
-  // terminal state, so done = 0 everywhere, as in training
+  // the session data as a replay buffer of m-step returns; sessions end by time limit,
+  // not in a terminal state, so every return bootstraps, as in training
   ReplayBuffer data(static_cast<Eigen::Index>(transitions.size()), state_dim, action_dim);
-  for (const LegTransition& t : transitions) {
-    data.add(t.state.values.data(), t.action.data(), t.reward, t.next_state.values.data(), false);
+  for (const MultiStepTransition& m :
+       multiStepReturns(transitions, options.return_steps, config.gamma)) {
+    const LegTransition& t = m.transition;
+    data.addMultiStep(t.state.values.data(), t.action.data(), t.reward, t.next_state.values.data(),
+                      m.bootstrap_discount, config.gamma);
   }
 
   OfflineFineTuneResult result;

@@ -33,14 +33,18 @@ struct OfflineStepStats {
 };
 
 struct OfflineFineTuneOptions {
-  // cql.seed is replaced by `seed`. Weight 2 (= the paper's Eq. 5 under Adam), not
-  // CqlConfig's 0.5: with the fine-tuned pattern extracted on the session states, 2 gave
-  // -3.6 % mean over riders 1-10 against -14.7 % at 0.5 (CQL.md, "Sim-to-real study")
-  CqlConfig cql{.weight = 2.0};
+  // cql.seed is replaced by `seed`. Weight 0.5: with 10-step returns it gave +5.1 % mean
+  // over riders 1-10, against +4.0 % at 1 and +3.7 % at 1.5 (with one-step targets 2 was
+  // best, -3.6 %): CQL.md, "Sim-to-real study"
+  CqlConfig cql{.weight = 0.5};
   // A fixed budget (no early stop): 3,000 steps of batch 256 visit each of 4,000
   // transitions ~190 times. Measured on simulated riders, the pattern improved only from
   // ~3,000 steps on, and with the default N = 1 this takes ~3.6 s here (CQL.md).
   int gradient_steps = 3000;
+  // m of the m-step returns along each session (multi_step_returns.h); 1 = one-step
+  // targets. 10 steps (0.5 s, about a third of a revolution at 40 RPM): CQL.md,
+  // "Multi-step returns".
+  int return_steps = 10;
   std::uint64_t seed = 1;  // minibatch draws and the conservative term's samples
   int stats_every = 100;   // steps per OfflineStepStats block (and per progress call)
   std::function<void(int step, int steps, const OfflineStepStats& block)> progress;

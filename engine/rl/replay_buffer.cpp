@@ -48,6 +48,13 @@ void ReplayBuffer::add(const float* state, const float* action, float reward,
   if (size_ < capacity()) ++size_;
 }
 
+void ReplayBuffer::addMultiStep(const float* state, const float* action, float reward,
+                                const float* next_state, double bootstrap_discount, double gamma) {
+  const Eigen::Index slot = next_;
+  add(state, action, reward, next_state, false);
+  dones_(slot) = static_cast<float>(1.0 - bootstrap_discount / gamma);
+}
+
 void ReplayBuffer::clear() {
   next_ = 0;
   size_ = 0;

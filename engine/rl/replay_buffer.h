@@ -2,7 +2,8 @@
 // Experience replay: a fixed-capacity ring buffer of transitions (s, a, r, s', done) in
 // float, and the Batch the agent trains on. One transition per column (as in nn.h).
 // `done` = 1 marks a terminal state (no bootstrap from s'); a time-limit truncation is
-// stored as done = 0.
+// stored as done = 0. Targets bootstrap with gamma (1 - done), so a multi-step return
+// (rl/multi_step_returns.h) stores the fractional done = 1 - discount / gamma.
 #include <Eigen/Core>
 #include <cstdint>
 #include <random>
@@ -26,7 +27,7 @@ struct BasicBatch {
            const float* next_state, bool done);
 
   MatrixX<Scalar> states, actions, next_states;  // dim x capacity; the first `size` are used
-  RowVectorX<Scalar> rewards, dones;             // 1 x capacity; done is 0 or 1
+  RowVectorX<Scalar> rewards, dones;             // 1 x capacity; done in [0, 1]
   Eigen::Index size = 0;
 };
 using Batch = BasicBatch<float>;
@@ -39,6 +40,10 @@ class ReplayBuffer {
   // Stores one transition, overwriting the oldest once full. Allocation-free.
   void add(const float* state, const float* action, float reward, const float* next_state,
            bool done);
+  // An m-step transition: reward = the m-step return, next_state = s(t+m), and the
+  // target's bootstrap multiplied by `bootstrap_discount` (gamma^m) instead of gamma.
+  void addMultiStep(const float* state, const float* action, float reward, const float* next_state,
+                    double bootstrap_discount, double gamma);
   void clear();
 
   Eigen::Index size() const { return size_; }
@@ -59,7 +64,7 @@ class ReplayBuffer {
   const float* action(Eigen::Index index) const { return actions_.col(index).data(); }
   const float* nextState(Eigen::Index index) const { return next_states_.col(index).data(); }
   float reward(Eigen::Index index) const { return rewards_(index); }
-  bool done(Eigen::Index index) const { return dones_(index) != 0.0f; }
+  float done(Eigen::Index index) const { return dones_(index); }  // 0, 1 or fractional
 
  private:
   Eigen::MatrixXf states_, actions_, next_states_;
