@@ -125,8 +125,9 @@ int runSimToRealStudy(const QStringList& arguments) {
     // a rider the model-based pattern cannot start (< 0.5 RPM) compares nothing: gain 0
     const double gain = pipeline::fineTuningGainPercent(r.value(), 0.5).value_or(0.0);
     gains.push_back(gain);
-    // a win needs a ride to compare: riders neither pattern starts (< 0.5 RPM) count as none
-    const bool comparable = std::max(mb, ft) >= 0.5;
+    // a win needs a ride to compare: a rider neither pattern keeps above 5 RPM (a crawl,
+    // not cycling) is no win and no loss
+    const bool comparable = std::max(mb, ft) >= 5.0;
     wins += comparable && ft > mb ? 1 : 0;
     if (!comparable) not_started.push_back(spec);
     std::printf("%-6s %-10s %6.1f+-%4.1f %6.1f+-%4.1f %+6.1f%%  %-24s %5zu %5.1f\n", spec.c_str(),

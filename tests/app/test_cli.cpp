@@ -151,4 +151,27 @@ TEST(CliStudy, InvalidRobustnessOptionsExitWithTwoAndWriteNothing) {
   EXPECT_EQ(run("study nonsense").exit_code, 2);
 }
 
+// The sim-to-real study and the headless pipeline check their fine-tuning options before
+// any work: exit 2, the option and its allowed range named, nothing written.
+TEST(CliStudy, InvalidFineTuningOptionsExitWithTwoAndWriteNothing) {
+  const fs::path out = scratch("sim_to_real_bad.json");
+  fs::remove(out);
+  for (const char* bad : {"--return-steps 0", "--return-steps 201", "--return-steps 2.5",
+                          "--cql-weight -1", "--cql-weight 101", "--riders 0"}) {
+    const CliRun r = run(std::string("study sim-to-real ") + bad + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(r.err.find(option), std::string::npos) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+  EXPECT_NE(run("study sim-to-real --return-steps 0").err.find("[1, 200]"), std::string::npos);
+  const fs::path report_dir = scratch("headless_bad_return_steps");
+  fs::remove_all(report_dir);
+  const CliRun headless = run("--headless --return-steps 0 --out " + report_dir.string());
+  EXPECT_EQ(headless.exit_code, 2);
+  EXPECT_NE(headless.err.find("--return-steps"), std::string::npos) << headless.err;
+  EXPECT_NE(headless.err.find("[1, 200]"), std::string::npos) << headless.err;
+  EXPECT_FALSE(fs::exists(report_dir));
+}
+
 }  // namespace

@@ -523,6 +523,12 @@ TEST(OfflineFineTune, RejectsBadInputWithAClearMessage) {
   OfflineFineTuneOptions options;
   options.gradient_steps = 0;
   EXPECT_TRUE(contains(fineTuneOffline(blob, data, 5, 2, options), "gradient_steps"));
+  for (const int steps : {0, 201}) {
+    options = {};
+    options.return_steps = steps;
+    EXPECT_TRUE(contains(fineTuneOffline(blob, data, 5, 2, options),
+                         "return_steps = " + std::to_string(steps)));
+  }
   options = {};
   options.cql.temperature = 0.0;
   EXPECT_TRUE(contains(fineTuneOffline(blob, data, 5, 2, options), "temperature"));
