@@ -122,12 +122,12 @@ int runSimToRealStudy(const QStringList& arguments) {
     }
     const auto& e = r->evaluations;
     const double mb = e.at(0).mean_rpm, ft = e.at(1).mean_rpm;
-    // a rider the model-based pattern cannot start (< 0.5 RPM) compares nothing: gain 0
-    const double gain = pipeline::fineTuningGainPercent(r.value(), 0.5).value_or(0.0);
+    // below 5 RPM is a crawl, not cycling: a rider the model-based pattern does not keep
+    // above it has no gain (0), and one neither pattern keeps above it is no win or loss
+    constexpr double kCyclingRpm = 5.0;
+    const double gain = pipeline::fineTuningGainPercent(r.value(), kCyclingRpm).value_or(0.0);
     gains.push_back(gain);
-    // a win needs a ride to compare: a rider neither pattern keeps above 5 RPM (a crawl,
-    // not cycling) is no win and no loss
-    const bool comparable = std::max(mb, ft) >= 5.0;
+    const bool comparable = std::max(mb, ft) >= kCyclingRpm;
     wins += comparable && ft > mb ? 1 : 0;
     if (!comparable) not_started.push_back(spec);
     std::printf("%-6s %-10s %6.1f+-%4.1f %6.1f+-%4.1f %+6.1f%%  %-24s %5zu %5.1f\n", spec.c_str(),
