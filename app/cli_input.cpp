@@ -57,4 +57,11 @@ bool parseBoundedNumber(const QString& text, double lo, double hi, double* out) 
   return true;
 }
 
+bool parseBoundedInteger(const QString& text, int lo, int hi, int* out) {
+  double v = 0.0;
+  if (!parseBoundedNumber(text, lo, hi, &v) || v != std::floor(v)) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+
 }  // namespace fes::app

@@ -24,5 +24,8 @@ int reportInvalidInput(const char* command, const std::string& message);
 
 // A finite number within [lo, hi]; false otherwise.
 bool parseBoundedNumber(const QString& text, double lo, double hi, double* out);
+// A whole number within [lo, hi] (as a number: "20" and "2e1" count, "2.5" does not);
+// false otherwise.
+bool parseBoundedInteger(const QString& text, int lo, int hi, int* out);
 
 }  // namespace fes::app

@@ -2,7 +2,6 @@
 
 #include <QCommandLineParser>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -72,19 +71,17 @@ int runHeadlessCommand(const QStringList& arguments) {
   std::uint64_t seed = 1;
   if (auto e = parseMuscles(parser.value(muscles_opt), &muscles); !e.empty()) return invalid(e);
   if (auto e = parseSeed(parser.value(seed_opt), &seed); !e.empty()) return invalid(e);
-  double beta = 1.0, episodes = rl::TrainingOptions{}.max_episodes, finetune_steps = 0,
-         evaluation_s = 30.0;
+  double beta = 1.0, evaluation_s = 30.0;
+  int episodes = 0, finetune_steps = 0, return_steps = 0;
   if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
     return invalid("--beta = " + parser.value(beta_opt).toStdString() +
                    " is outside the allowed range [0, 10]");
   }
-  if (!parseBoundedNumber(parser.value(episodes_opt), 10, 2000, &episodes) ||
-      episodes != std::floor(episodes)) {
+  if (!parseBoundedInteger(parser.value(episodes_opt), 10, 2000, &episodes)) {
     return invalid("--max-episodes = " + parser.value(episodes_opt).toStdString() +
                    " is not a whole number in [10, 2000]");
   }
-  if (!parseBoundedNumber(parser.value(finetune_opt), 10, 100000, &finetune_steps) ||
-      finetune_steps != std::floor(finetune_steps)) {
+  if (!parseBoundedInteger(parser.value(finetune_opt), 10, 100000, &finetune_steps)) {
     return invalid("--finetune-steps = " + parser.value(finetune_opt).toStdString() +
                    " is not a whole number in [10, 100000]");
   }
@@ -93,9 +90,7 @@ int runHeadlessCommand(const QStringList& arguments) {
     return invalid("--cql-weight = " + parser.value(cql_weight_opt).toStdString() +
                    " is outside the allowed range [0, 100]");
   }
-  double return_steps = 1;
-  if (!parseBoundedNumber(parser.value(return_steps_opt), 1, 200, &return_steps) ||
-      return_steps != std::floor(return_steps)) {
+  if (!parseBoundedInteger(parser.value(return_steps_opt), 1, 200, &return_steps)) {
     return invalid("--return-steps = " + parser.value(return_steps_opt).toStdString() +
                    " is not a whole number in [1, 200]");
   }
@@ -116,11 +111,11 @@ int runHeadlessCommand(const QStringList& arguments) {
   options.muscles = muscles;
   options.beta = beta;
   options.seed = seed;
-  options.training.max_episodes = static_cast<int>(episodes);
-  options.finetune.gradient_steps = static_cast<int>(finetune_steps);
+  options.training.max_episodes = episodes;
+  options.finetune.gradient_steps = finetune_steps;
   options.evaluation_s = evaluation_s;
   options.finetune.cql.weight = cql_weight;
-  options.finetune.return_steps = static_cast<int>(return_steps);
+  options.finetune.return_steps = return_steps;
   options.session.assisted_start = parser.isSet(assist_opt);
   options.transitions.discard_start_up = parser.isSet(discard_opt);
   if (parser.isSet(emg_opt)) {

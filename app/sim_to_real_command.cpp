@@ -2,7 +2,6 @@
 
 #include <QCommandLineParser>
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -55,9 +54,9 @@ int runSimToRealStudy(const QStringList& arguments) {
     std::cout << parser.helpText().toStdString();
     return kExitOk;
   }
-  double muscles = 2, seed = 1, riders = 10, first = 1, steps = 0, weight = 0, return_steps = 0;
-  if (!parseBoundedNumber(parser.value(muscles_opt), 2, 3, &muscles) ||
-      muscles != std::floor(muscles)) {
+  double seed = 1, riders = 10, first = 1, steps = 0, weight = 0;
+  int muscles = 2, return_steps = 0;
+  if (!parseBoundedInteger(parser.value(muscles_opt), 2, 3, &muscles)) {
     return invalid("--muscles must be 2 or 3");
   }
   if (!parseBoundedNumber(parser.value(seed_opt), 0, 9007199254740992.0, &seed)) {
@@ -75,8 +74,7 @@ int runSimToRealStudy(const QStringList& arguments) {
   if (!parseBoundedNumber(parser.value(weight_opt), 0.0, 100.0, &weight)) {
     return invalid("--cql-weight is outside the allowed range [0, 100]");
   }
-  if (!parseBoundedNumber(parser.value(return_steps_opt), 1, 200, &return_steps) ||
-      return_steps != std::floor(return_steps)) {
+  if (!parseBoundedInteger(parser.value(return_steps_opt), 1, 200, &return_steps)) {
     return invalid("--return-steps is not a whole number in [1, 200]");
   }
   const std::string setup_path = parser.value(setup_opt).toStdString();
@@ -86,11 +84,11 @@ int runSimToRealStudy(const QStringList& arguments) {
   if (!model) return invalid(model.error());
 
   pipeline::PipelineOptions options;
-  options.muscles = static_cast<int>(muscles);
+  options.muscles = muscles;
   options.seed = static_cast<std::uint64_t>(seed);
   options.finetune.gradient_steps = static_cast<int>(steps);
   options.finetune.cql.weight = weight;
-  options.finetune.return_steps = static_cast<int>(return_steps);
+  options.finetune.return_steps = return_steps;
   rl::TrainingOptions training = options.training;
   training.muscles = options.muscles;
   training.beta = options.beta;
@@ -166,7 +164,7 @@ int runSimToRealStudy(const QStringList& arguments) {
     j["model_based"] = nlohmann::ordered_json::parse(toJson(trained.extracted.pattern));
     j["riders"] = table;
     j["cql_weight"] = weight;
-    j["return_steps"] = static_cast<int>(return_steps);
+    j["return_steps"] = return_steps;
     j["wins"] = wins;
     j["riders_not_started"] = not_started;
     j["mean_gain_percent"] = mean_gain;
