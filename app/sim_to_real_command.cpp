@@ -36,6 +36,7 @@ int runSimToRealStudy(const QStringList& arguments) {
   const QCommandLineOption setup_opt = setupOption();
   const QCommandLineOption muscles_opt("muscles", "2 or 3.", "N", "2");
   const QCommandLineOption seed_opt("seed", "Training and fine-tuning seed.", "N", "1");
+  const QCommandLineOption beta_opt("beta", "Action penalty weight of the reward, 0-10.", "B", "1");
   const QCommandLineOption riders_opt("riders", "Number of seeded riders, 1-100.", "N", "10");
   const QCommandLineOption first_opt("first-rider", "Seed of the first rider.", "N", "1");
   const QCommandLineOption steps_opt("finetune-steps", "CQL gradient steps, 10-100000.", "N",
@@ -46,30 +47,35 @@ int runSimToRealStudy(const QStringList& arguments) {
   const QCommandLineOption return_steps_opt(
       "return-steps", "Steps of the fine-tuning's multi-step returns, 1-200.", "M",
       QString::number(rl::OfflineFineTuneOptions{}.return_steps));
+  const QCommandLineOption assist_opt(
+      "assisted-start", "Start every session and evaluation with an assisting push (discarded).");
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
-  parser.addOptions({setup_opt, muscles_opt, seed_opt, riders_opt, first_opt, steps_opt, weight_opt,
-                     return_steps_opt, out_opt});
+  parser.addOptions({setup_opt, muscles_opt, seed_opt, beta_opt, riders_opt, first_opt, steps_opt,
+                     weight_opt, return_steps_opt, assist_opt, out_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::cout << parser.helpText().toStdString();
     return kExitOk;
   }
-  double seed = 1, riders = 10, first = 1, steps = 0, weight = 0;
-  int muscles = 2, return_steps = 0;
+  double seed = 1, beta = 1.0, weight = 0;
+  int muscles = 2, riders = 10, first = 1, steps = 0, return_steps = 0;
   if (!parseBoundedInteger(parser.value(muscles_opt), 2, 3, &muscles)) {
     return invalid("--muscles must be 2 or 3");
   }
   if (!parseBoundedNumber(parser.value(seed_opt), 0, 9007199254740992.0, &seed)) {
     return invalid("--seed is outside the allowed range [0, 2^53]");
   }
-  if (!parseBoundedNumber(parser.value(riders_opt), 1, 100, &riders)) {
-    return invalid("--riders is outside the allowed range [1, 100]");
+  if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
+    return invalid("--beta is outside the allowed range [0, 10]");
   }
-  if (!parseBoundedNumber(parser.value(first_opt), 0, 1e9, &first)) {
-    return invalid("--first-rider is outside the allowed range [0, 1e9]");
+  if (!parseBoundedInteger(parser.value(riders_opt), 1, 100, &riders)) {
+    return invalid("--riders is not a whole number in [1, 100]");
   }
-  if (!parseBoundedNumber(parser.value(steps_opt), 10, 100000, &steps)) {
-    return invalid("--finetune-steps is outside the allowed range [10, 100000]");
+  if (!parseBoundedInteger(parser.value(first_opt), 0, 1000000000, &first)) {
+    return invalid("--first-rider is not a whole number in [0, 1e9]");
+  }
+  if (!parseBoundedInteger(parser.value(steps_opt), 10, 100000, &steps)) {
+    return invalid("--finetune-steps is not a whole number in [10, 100000]");
   }
   if (!parseBoundedNumber(parser.value(weight_opt), 0.0, 100.0, &weight)) {
     return invalid("--cql-weight is outside the allowed range [0, 100]");
@@ -86,9 +92,11 @@ int runSimToRealStudy(const QStringList& arguments) {
   pipeline::PipelineOptions options;
   options.muscles = muscles;
   options.seed = static_cast<std::uint64_t>(seed);
-  options.finetune.gradient_steps = static_cast<int>(steps);
+  options.beta = beta;
+  options.finetune.gradient_steps = steps;
   options.finetune.cql.weight = weight;
   options.finetune.return_steps = return_steps;
+  options.session.assisted_start = parser.isSet(assist_opt);
   rl::TrainingOptions training = options.training;
   training.muscles = options.muscles;
   training.beta = options.beta;
@@ -109,7 +117,7 @@ int runSimToRealStudy(const QStringList& arguments) {
   std::vector<double> gains;
   int wins = 0;
   std::vector<std::string> not_started;
-  for (int k = 0; k < static_cast<int>(riders); ++k) {
+  for (int k = 0; k < riders; ++k) {
     const std::string spec = std::to_string(static_cast<long long>(first) + k);
     auto rig = devices::VirtualRig::create(setup.value(), spec, options.stimulation);
     if (!rig) return invalid("rider " + spec + ": " + rig.error());
@@ -163,8 +171,10 @@ int runSimToRealStudy(const QStringList& arguments) {
     j["setup"] = setup->name;
     j["model_based"] = nlohmann::ordered_json::parse(toJson(trained.extracted.pattern));
     j["riders"] = table;
+    j["beta"] = beta;
     j["cql_weight"] = weight;
     j["return_steps"] = return_steps;
+    j["assisted_start"] = options.session.assisted_start;
     j["wins"] = wins;
     j["riders_not_started"] = not_started;
     j["mean_gain_percent"] = mean_gain;

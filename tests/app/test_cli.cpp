@@ -157,7 +157,8 @@ TEST(CliStudy, InvalidFineTuningOptionsExitWithTwoAndWriteNothing) {
   const fs::path out = scratch("sim_to_real_bad.json");
   fs::remove(out);
   for (const char* bad : {"--return-steps 0", "--return-steps 201", "--return-steps 2.5",
-                          "--cql-weight -1", "--cql-weight 101", "--riders 0"}) {
+                          "--cql-weight -1", "--cql-weight 101", "--riders 0", "--beta -0.1",
+                          "--beta 11", "--beta nan", "--finetune-steps 100.5", "--riders 2.5"}) {
     const CliRun r = run(std::string("study sim-to-real ") + bad + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << bad;
     const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
@@ -165,6 +166,7 @@ TEST(CliStudy, InvalidFineTuningOptionsExitWithTwoAndWriteNothing) {
     EXPECT_FALSE(fs::exists(out)) << bad;
   }
   EXPECT_NE(run("study sim-to-real --return-steps 0").err.find("[1, 200]"), std::string::npos);
+  EXPECT_NE(run("study sim-to-real --beta 11").err.find("[0, 10]"), std::string::npos);
   const fs::path report_dir = scratch("headless_bad_return_steps");
   fs::remove_all(report_dir);
   const CliRun headless = run("--headless --return-steps 0 --out " + report_dir.string());
