@@ -47,18 +47,20 @@ int runSimToRealStudy(const QStringList& arguments) {
   const QCommandLineOption return_steps_opt(
       "return-steps", "Steps of the fine-tuning's multi-step returns, 1-200.", "M",
       QString::number(rl::OfflineFineTuneOptions{}.return_steps));
+  const QCommandLineOption episodes_opt("max-episodes", "SAC episode budget, 10-2000.", "N",
+                                        QString::number(rl::TrainingOptions{}.max_episodes));
   const QCommandLineOption assist_opt(
       "assisted-start", "Start every session and evaluation with an assisting push (discarded).");
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
   parser.addOptions({setup_opt, muscles_opt, seed_opt, beta_opt, riders_opt, first_opt, steps_opt,
-                     weight_opt, return_steps_opt, assist_opt, out_opt});
+                     weight_opt, return_steps_opt, episodes_opt, assist_opt, out_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::cout << parser.helpText().toStdString();
     return kExitOk;
   }
   double seed = 1, beta = 1.0, weight = 0;
-  int muscles = 2, riders = 10, first = 1, steps = 0, return_steps = 0;
+  int muscles = 2, riders = 10, first = 1, steps = 0, return_steps = 0, episodes = 0;
   if (!parseBoundedInteger(parser.value(muscles_opt), 2, 3, &muscles)) {
     return invalid("--muscles must be 2 or 3");
   }
@@ -83,6 +85,9 @@ int runSimToRealStudy(const QStringList& arguments) {
   if (!parseBoundedInteger(parser.value(return_steps_opt), 1, 200, &return_steps)) {
     return invalid("--return-steps is not a whole number in [1, 200]");
   }
+  if (!parseBoundedInteger(parser.value(episodes_opt), 10, 2000, &episodes)) {
+    return invalid("--max-episodes is not a whole number in [10, 2000]");
+  }
   const std::string setup_path = parser.value(setup_opt).toStdString();
   const auto setup = loadSetup(setup_path);
   if (!setup) return invalid(setup.error());
@@ -97,6 +102,7 @@ int runSimToRealStudy(const QStringList& arguments) {
   options.finetune.cql.weight = weight;
   options.finetune.return_steps = return_steps;
   options.session.assisted_start = parser.isSet(assist_opt);
+  options.training.max_episodes = episodes;
   rl::TrainingOptions training = options.training;
   training.muscles = options.muscles;
   training.beta = options.beta;
@@ -169,7 +175,9 @@ int runSimToRealStudy(const QStringList& arguments) {
     nlohmann::ordered_json j;
     j["format"] = "fescycle.sim-to-real/1";
     j["setup"] = setup->name;
+    j["seed"] = options.seed;
     j["model_based"] = nlohmann::ordered_json::parse(toJson(trained.extracted.pattern));
+    j["model_based_episodes"] = trained.episodes;
     j["riders"] = table;
     j["beta"] = beta;
     j["cql_weight"] = weight;

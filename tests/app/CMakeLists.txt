@@ -32,3 +32,11 @@ target_compile_definitions(test_headless PRIVATE
   FES_BIN="$<TARGET_FILE:fescycle>" FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(test_headless fescycle)
 gtest_discover_tests(test_headless DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# `fescycle study sim-to-real` through the binary on a reduced budget.
+add_executable(test_sim_to_real_study test_sim_to_real_study.cpp)
+target_link_libraries(test_sim_to_real_study PRIVATE fes_warnings nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+target_compile_definitions(test_sim_to_real_study PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
+add_dependencies(test_sim_to_real_study fescycle)
+gtest_discover_tests(test_sim_to_real_study DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

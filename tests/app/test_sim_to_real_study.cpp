@@ -1,0 +1,83 @@
+// `fescycle study sim-to-real` through the binary on a reduced budget (issue "Step 3",
+// acceptance 5): the options reach the pipeline and the JSON, and the summary (wins,
+// gains, riders not started) follows from the per-rider numbers by the study's rules.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../support/cli_run.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  return fes::testing::scratchPath("fescycle_sim_to_real", name);
+}
+
+// below this a rider is not cycling (the study's rule, sim_to_real_command.cpp)
+constexpr double kCyclingRpm = 5.0;
+
+TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRows) {
+  const fs::path out = scratch("study.json");
+  fs::remove(out);
+  const auto r = fes::testing::runFescycle(
+      "study sim-to-real --riders 3 --first-rider 5 --seed 2 --beta 0.25 --max-episodes 30 "
+      "--finetune-steps 300 --cql-weight 1.5 --return-steps 4 --assisted-start --out " +
+          out.string(),
+      scratch(""));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("format"), "fescycle.sim-to-real/1");
+  EXPECT_EQ(j.at("seed"), 2);
+  EXPECT_DOUBLE_EQ(j.at("beta").get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(j.at("cql_weight").get<double>(), 1.5);
+  EXPECT_EQ(j.at("return_steps"), 4);
+  EXPECT_EQ(j.at("assisted_start"), true);
+  EXPECT_LE(j.at("model_based_episodes").get<int>(), 30);
+  ASSERT_EQ(j.at("riders").size(), 3u);
+
+  int wins = 0;
+  double gain_sum = 0.0;
+  std::vector<std::string> not_started;
+  for (size_t k = 0; k < 3; ++k) {
+    const auto& row = j["riders"][k];
+    EXPECT_EQ(row.at("rider"), std::to_string(5 + k));
+    const double mb = row.at("model_based_rpm"), ft = row.at("fine_tuned_rpm");
+    const double gain = row.at("gain_percent");
+    for (const double v : {mb, ft, gain, row.at("model_based_sd_rpm").get<double>(),
+                           row.at("fine_tuned_sd_rpm").get<double>()}) {
+      EXPECT_TRUE(std::isfinite(v)) << row.dump();
+    }
+    // a 30-s evaluation of a pattern on a virtual rider: between a stall and a sprint
+    EXPECT_GT(mb, -5.0);
+    EXPECT_LT(mb, 150.0);
+    EXPECT_GT(ft, -5.0);
+    EXPECT_LT(ft, 150.0);
+    const double expected_gain = mb >= kCyclingRpm ? 100.0 * (ft / mb - 1.0) : 0.0;
+    EXPECT_NEAR(gain, expected_gain, 1e-9) << row.dump();
+    const bool comparable = std::max(mb, ft) >= kCyclingRpm;
+    wins += comparable && ft > mb ? 1 : 0;
+    if (!comparable) not_started.push_back(row.at("rider"));
+    gain_sum += gain;
+    // ten sessions of 10 s at 50 ms, two legs: at most 4,000 transitions; the assisted
+    // second of each session is discarded
+    const int transitions = row.at("transitions");
+    EXPECT_GT(transitions, 0);
+    EXPECT_LE(transitions, 4000 - 10 * 2 * 20);
+    EXPECT_FALSE(row.at("fine_tuned").at("muscles").empty());
+  }
+  EXPECT_EQ(j.at("wins"), wins);
+  EXPECT_NEAR(j.at("mean_gain_percent").get<double>(), gain_sum / 3.0, 1e-9);
+  EXPECT_EQ(j.at("riders_not_started").get<std::vector<std::string>>(), not_started);
+  EXPECT_NE(r.out.find("fine-tuned wins on " + std::to_string(wins) + " of 3 riders"),
+            std::string::npos)
+      << r.out;
+}
+
+}  // namespace
