@@ -35,6 +35,8 @@ int runHeadlessCommand(const QStringList& arguments) {
   const QCommandLineOption muscles_opt = musclesOption();
   const QCommandLineOption seed_opt = seedOption();
   const QCommandLineOption beta_opt("beta", "Action penalty weight, 0-10.", "B", "1");
+  const QCommandLineOption finetune_beta_opt(
+      "finetune-beta", "Penalty weight of the sessions' reward only, 0-10 (default: --beta).", "B");
   const QCommandLineOption cyclist_opt(
       "cyclist", "Virtual cyclist: a profile (typical, weak, spastic, fatigable, model) or a seed.",
       "PROFILE|SEED", "typical");
@@ -62,9 +64,9 @@ int runHeadlessCommand(const QStringList& arguments) {
                                    "EMG recording (fescycle emg format): its pattern is "
                                    "evaluated beside the others.",
                                    "FILE.csv");
-  parser.addOptions({headless_opt, setup_opt, muscles_opt, seed_opt, beta_opt, cyclist_opt, out_opt,
-                     assist_opt, episodes_opt, finetune_opt, evaluation_opt, svg_only_opt, emg_opt,
-                     cql_weight_opt, return_steps_opt});
+  parser.addOptions({headless_opt, setup_opt, muscles_opt, seed_opt, beta_opt, finetune_beta_opt,
+                     cyclist_opt, out_opt, assist_opt, episodes_opt, finetune_opt, evaluation_opt,
+                     svg_only_opt, emg_opt, cql_weight_opt, return_steps_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
 
   int muscles = 2;
@@ -73,8 +75,14 @@ int runHeadlessCommand(const QStringList& arguments) {
   if (auto e = parseSeed(parser.value(seed_opt), &seed); !e.empty()) return invalid(e);
   double beta = 1.0, evaluation_s = 30.0;
   int episodes = 0, finetune_steps = 0, return_steps = 0;
+  double finetune_beta = 1.0;
   if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
     return invalid("--beta = " + parser.value(beta_opt).toStdString() +
+                   " is outside the allowed range [0, 10]");
+  }
+  if (parser.isSet(finetune_beta_opt) &&
+      !parseBoundedNumber(parser.value(finetune_beta_opt), 0.0, 10.0, &finetune_beta)) {
+    return invalid("--finetune-beta = " + parser.value(finetune_beta_opt).toStdString() +
                    " is outside the allowed range [0, 10]");
   }
   if (!parseBoundedInteger(parser.value(episodes_opt), 10, 2000, &episodes)) {
@@ -110,6 +118,7 @@ int runHeadlessCommand(const QStringList& arguments) {
   pipeline::PipelineOptions options;
   options.muscles = muscles;
   options.beta = beta;
+  if (parser.isSet(finetune_beta_opt)) options.finetune_beta = finetune_beta;
   options.seed = seed;
   options.training.max_episodes = episodes;
   options.finetune.gradient_steps = finetune_steps;

@@ -37,9 +37,9 @@ int main(int argc, char** argv) {
   if (args.contains("--help") || args.contains("-h")) {
     std::cout
         << "usage: fescycle [--headless [--setup FILE] [--muscles 2|3] [--seed N] "
-           "[--beta B] [--cyclist PROFILE|SEED] [--out DIR] [--emg FILE.csv] "
-           "[--assisted-start] [--max-episodes N] [--finetune-steps N] "
-           "[--evaluation-seconds S] [--no-png]]\n"
+           "[--beta B] [--finetune-beta B] [--cyclist PROFILE|SEED] [--out DIR] [--emg FILE.csv] "
+           "[--assisted-start] [--max-episodes N] [--finetune-steps N] [--cql-weight W] "
+           "[--return-steps M] [--evaluation-seconds S] [--no-png]]\n"
            "       fescycle simulate --setup FILE --pattern FILE --seconds T "
            "[--start-deg A] [--json] [--trace FILE.csv]\n"
            "       fescycle train [--setup FILE] [--muscles 2|3] [--seed N] [--beta B] "
@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
            "       fescycle study robustness [--setups DIR] [--muscles 2|3|both] "
            "[--seed N] [--limit N] [--out FILE.json]\n"
            "       fescycle study sim-to-real [--setup FILE] [--muscles 2|3] [--seed N] [--beta B] "
-           "[--riders N] [--first-rider N] [--finetune-steps N] [--cql-weight W] "
+           "[--finetune-beta B] [--riders N] [--first-rider N] [--finetune-steps N] [--cql-weight "
+           "W] "
            "[--return-steps M] [--max-episodes N] [--assisted-start] [--out FILE.json]\n"
            "       fescycle emg --recording FILE.csv [--out FILE] [--name NAME] [--json]\n";
     return fes::app::kExitOk;

@@ -37,6 +37,8 @@ int runSimToRealStudy(const QStringList& arguments) {
   const QCommandLineOption muscles_opt("muscles", "2 or 3.", "N", "2");
   const QCommandLineOption seed_opt("seed", "Training and fine-tuning seed.", "N", "1");
   const QCommandLineOption beta_opt("beta", "Action penalty weight of the reward, 0-10.", "B", "1");
+  const QCommandLineOption finetune_beta_opt(
+      "finetune-beta", "Penalty weight of the sessions' reward only, 0-10 (default: --beta).", "B");
   const QCommandLineOption riders_opt("riders", "Number of seeded riders, 1-100.", "N", "10");
   const QCommandLineOption first_opt("first-rider", "Seed of the first rider.", "N", "1");
   const QCommandLineOption steps_opt("finetune-steps", "CQL gradient steps, 10-100000.", "N",
@@ -51,9 +53,13 @@ int runSimToRealStudy(const QStringList& arguments) {
                                         QString::number(rl::TrainingOptions{}.max_episodes));
   const QCommandLineOption assist_opt(
       "assisted-start", "Start every session and evaluation with an assisting push (discarded).");
+  const QCommandLineOption discard_opt(
+      "discard-start-up",
+      "Leave the start-up samples (before the first revolution) out of the fine-tuning data.");
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
-  parser.addOptions({setup_opt, muscles_opt, seed_opt, beta_opt, riders_opt, first_opt, steps_opt,
-                     weight_opt, return_steps_opt, episodes_opt, assist_opt, out_opt});
+  parser.addOptions({setup_opt, muscles_opt, seed_opt, beta_opt, finetune_beta_opt, riders_opt,
+                     first_opt, steps_opt, weight_opt, return_steps_opt, episodes_opt, assist_opt,
+                     discard_opt, out_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::cout << parser.helpText().toStdString();
@@ -69,6 +75,11 @@ int runSimToRealStudy(const QStringList& arguments) {
   }
   if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
     return invalid("--beta is outside the allowed range [0, 10]");
+  }
+  double finetune_beta = beta;
+  if (parser.isSet(finetune_beta_opt) &&
+      !parseBoundedNumber(parser.value(finetune_beta_opt), 0.0, 10.0, &finetune_beta)) {
+    return invalid("--finetune-beta is outside the allowed range [0, 10]");
   }
   if (!parseBoundedInteger(parser.value(riders_opt), 1, 100, &riders)) {
     return invalid("--riders is not a whole number in [1, 100]");
@@ -98,10 +109,12 @@ int runSimToRealStudy(const QStringList& arguments) {
   options.muscles = muscles;
   options.seed = static_cast<std::uint64_t>(seed);
   options.beta = beta;
+  if (parser.isSet(finetune_beta_opt)) options.finetune_beta = finetune_beta;
   options.finetune.gradient_steps = steps;
   options.finetune.cql.weight = weight;
   options.finetune.return_steps = return_steps;
   options.session.assisted_start = parser.isSet(assist_opt);
+  options.transitions.discard_start_up = parser.isSet(discard_opt);
   options.training.max_episodes = episodes;
   rl::TrainingOptions training = options.training;
   training.muscles = options.muscles;
@@ -122,15 +135,21 @@ int runSimToRealStudy(const QStringList& arguments) {
   nlohmann::ordered_json table = nlohmann::ordered_json::array();
   std::vector<double> gains;
   int wins = 0;
-  std::vector<std::string> not_started;
+  std::vector<std::string> not_started, failed;
   for (int k = 0; k < riders; ++k) {
     const std::string spec = std::to_string(static_cast<long long>(first) + k);
     auto rig = devices::VirtualRig::create(setup.value(), spec, options.stimulation);
     if (!rig) return invalid("rider " + spec + ": " + rig.error());
     auto r = pipeline::runRiderStages(*rig.value(), options, trained);
     if (!r) {
+      // e.g. a rider no session moved, so no transitions: a result of the study (no
+      // fine-tuned pattern, gain 0, no win), not a reason to drop the other riders
       std::cerr << "fescycle study sim-to-real: rider " << spec << ": " << r.error() << "\n";
-      return kExitFailure;
+      std::printf("%-6s no result: %s\n", spec.c_str(), r.error().c_str());
+      gains.push_back(0.0);
+      failed.push_back(spec);
+      table.push_back({{"rider", spec}, {"error", r.error()}, {"gain_percent", 0.0}});
+      continue;
     }
     const auto& e = r->evaluations;
     const double mb = e.at(0).mean_rpm, ft = e.at(1).mean_rpm;
@@ -165,6 +184,11 @@ int runSimToRealStudy(const QStringList& arguments) {
   for (double g : gains) mean_gain += g / static_cast<double>(gains.size());
   std::printf("fine-tuned wins on %d of %zu riders; gain mean %+.1f %%, median %+.1f %%\n", wins,
               gains.size(), mean_gain, median(gains));
+  if (!failed.empty()) {
+    std::string list;
+    for (const std::string& r : failed) list += (list.empty() ? "" : ", ") + r;
+    std::printf("no result (counted as gain 0, no win): rider %s\n", list.c_str());
+  }
   if (!not_started.empty()) {
     std::string list;
     for (const std::string& r : not_started) list += (list.empty() ? "" : ", ") + r;
@@ -180,11 +204,14 @@ int runSimToRealStudy(const QStringList& arguments) {
     j["model_based_episodes"] = trained.episodes;
     j["riders"] = table;
     j["beta"] = beta;
+    j["finetune_beta"] = pipeline::sessionRewardBeta(options);
     j["cql_weight"] = weight;
     j["return_steps"] = return_steps;
     j["assisted_start"] = options.session.assisted_start;
+    j["discard_start_up"] = options.transitions.discard_start_up;
     j["wins"] = wins;
     j["riders_not_started"] = not_started;
+    j["riders_without_result"] = failed;
     j["mean_gain_percent"] = mean_gain;
     const std::string error =
         writeTextFileAtomically(parser.value(out_opt).toStdString(), j.dump(2) + "\n");

@@ -44,6 +44,10 @@ std::string validateOptions(const PipelineOptions& options) {
   if (options.muscles != 2 && options.muscles != 3) {
     return "pipeline: muscles must be 2 or 3, got " + std::to_string(options.muscles);
   }
+  if (!(options.beta >= 0.0 && options.beta <= 10.0) ||
+      !(sessionRewardBeta(options) >= 0.0 && sessionRewardBeta(options) <= 10.0)) {
+    return "pipeline: beta and finetune_beta must be in [0, 10]";
+  }
   if (!(options.evaluation_s >= 5.0 && options.evaluation_s <= 600.0)) {
     return "pipeline: evaluation_s must be in [5, 600] s";
   }
@@ -51,6 +55,10 @@ std::string validateOptions(const PipelineOptions& options) {
 }
 
 }  // namespace
+
+double sessionRewardBeta(const PipelineOptions& options) {
+  return options.finetune_beta.value_or(options.beta);
+}
 
 const char* toString(Stage stage) {
   switch (stage) {
@@ -168,7 +176,7 @@ Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOp
   if (!plan) return Error{plan.error()};
   session::TransitionOptions to = options.transitions;
   to.muscles = options.muscles;
-  to.beta = options.beta;
+  to.beta = sessionRewardBeta(options);
   for (const session::PlannedSession& planned : plan.value()) {
     if (cancelled(options)) {
       out.cancelled = true;

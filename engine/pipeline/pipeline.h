@@ -29,6 +29,10 @@ const char* toString(Stage stage);
 struct PipelineOptions {
   int muscles = 2;
   double beta = 1.0;
+  // The reward beta of the sessions' transitions, when it should differ from training's
+  // (an experiment: CQL.md, "The effort penalty on slow riders"); unset = beta, the same
+  // reward in both phases.
+  std::optional<double> finetune_beta;
   std::uint64_t seed = 1;
   rl::TrainingOptions training;  // muscles, beta, seed are set from the fields above
   session::SessionPlanOptions plan;
@@ -46,6 +50,9 @@ struct PipelineOptions {
   std::function<void(Stage, double, const std::string&)> progress;
   const std::atomic<bool>* cancel = nullptr;
 };
+
+// The beta of the sessions' reward: finetune_beta when set, else beta.
+double sessionRewardBeta(const PipelineOptions& options);
 
 struct SessionResult {
   session::PlannedSession plan;

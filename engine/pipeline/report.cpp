@@ -33,6 +33,7 @@ std::string reportJson(const PipelineResult& r, const ReportContext& c) {
   j["rider"] = {{"spec", c.rider_spec}, {"description", r.rig}};
   j["settings"] = {{"muscles", c.options.muscles},
                    {"beta", c.options.beta},
+                   {"finetune_beta", sessionRewardBeta(c.options)},
                    {"seed", c.options.seed},
                    {"sessions", c.options.plan.sessions},
                    {"session_s", c.options.plan.seconds},

@@ -159,7 +159,7 @@ TEST(CliStudy, InvalidFineTuningOptionsExitWithTwoAndWriteNothing) {
   for (const char* bad :
        {"--return-steps 0", "--return-steps 201", "--return-steps 2.5", "--cql-weight -1",
         "--cql-weight 101", "--riders 0", "--beta -0.1", "--beta 11", "--beta nan",
-        "--finetune-steps 100.5", "--riders 2.5", "--max-episodes 9"}) {
+        "--finetune-steps 100.5", "--riders 2.5", "--max-episodes 9", "--finetune-beta -1"}) {
     const CliRun r = run(std::string("study sim-to-real ") + bad + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << bad;
     const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
@@ -174,6 +174,11 @@ TEST(CliStudy, InvalidFineTuningOptionsExitWithTwoAndWriteNothing) {
   EXPECT_EQ(headless.exit_code, 2);
   EXPECT_NE(headless.err.find("--return-steps"), std::string::npos) << headless.err;
   EXPECT_NE(headless.err.find("[1, 200]"), std::string::npos) << headless.err;
+  EXPECT_FALSE(fs::exists(report_dir));
+  const CliRun beta = run("--headless --finetune-beta 10.5 --out " + report_dir.string());
+  EXPECT_EQ(beta.exit_code, 2);
+  EXPECT_NE(beta.err.find("--finetune-beta"), std::string::npos) << beta.err;
+  EXPECT_NE(beta.err.find("[0, 10]"), std::string::npos) << beta.err;
   EXPECT_FALSE(fs::exists(report_dir));
 }
 

@@ -1,6 +1,7 @@
 // `fescycle study sim-to-real` through the binary on a reduced budget (issue "Step 3",
-// acceptance 5): the options reach the pipeline and the JSON, and the summary (wins,
-// gains, riders not started) follows from the per-rider numbers by the study's rules.
+// acceptance 5): the options reach the pipeline and the JSON, the summary (wins, gains,
+// riders not started) follows from the per-rider numbers by the study's rules, and a
+// rider without usable data is a recorded result, not the end of the study.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -26,7 +27,8 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
   const fs::path out = scratch("study.json");
   fs::remove(out);
   const auto r = fes::testing::runFescycle(
-      "study sim-to-real --riders 3 --first-rider 5 --seed 2 --beta 0.25 --max-episodes 30 "
+      "study sim-to-real --riders 3 --first-rider 5 --seed 2 --beta 0.25 --finetune-beta 0.5 "
+      "--max-episodes 30 "
       "--finetune-steps 300 --cql-weight 1.5 --return-steps 4 --assisted-start --out " +
           out.string(),
       scratch(""));
@@ -36,6 +38,7 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
   EXPECT_EQ(j.at("format"), "fescycle.sim-to-real/1");
   EXPECT_EQ(j.at("seed"), 2);
   EXPECT_DOUBLE_EQ(j.at("beta").get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(j.at("finetune_beta").get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(j.at("cql_weight").get<double>(), 1.5);
   EXPECT_EQ(j.at("return_steps"), 4);
   EXPECT_EQ(j.at("assisted_start"), true);
@@ -78,6 +81,34 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
   EXPECT_NE(r.out.find("fine-tuned wins on " + std::to_string(wins) + " of 3 riders"),
             std::string::npos)
       << r.out;
+}
+
+// Rider 20 is one no session moves from a standstill (0.1 RPM with every pattern, measured
+// in CQL.md); with the start-up samples discarded it leaves no transitions. The study
+// records that rider as a result (no fine-tuned pattern, gain 0, no win) and goes on.
+TEST(SimToRealStudy, RiderWithoutUsableSessionsIsRecordedAndTheStudyGoesOn) {
+  const fs::path out = scratch("study_no_data.json");
+  fs::remove(out);
+  const auto r = fes::testing::runFescycle(
+      "study sim-to-real --riders 2 --first-rider 19 --discard-start-up --max-episodes 30 "
+      "--finetune-steps 100 --out " +
+          out.string(),
+      scratch(""));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.at("riders").size(), 2u);
+  EXPECT_FALSE(j["riders"][0].contains("error")) << j["riders"][0].dump();
+  const auto& failed = j["riders"][1];
+  EXPECT_EQ(failed.at("rider"), "20");
+  EXPECT_NE(failed.at("error").get<std::string>().find("no usable transitions"), std::string::npos);
+  EXPECT_EQ(failed.at("gain_percent"), 0.0);
+  EXPECT_EQ(j.at("riders_without_result").get<std::vector<std::string>>(),
+            std::vector<std::string>{"20"});
+  EXPECT_EQ(j.at("discard_start_up"), true);
+  EXPECT_NEAR(j.at("mean_gain_percent").get<double>(),
+              j["riders"][0].at("gain_percent").get<double>() / 2.0, 1e-9);
+  EXPECT_NE(r.out.find("no result"), std::string::npos) << r.out;
 }
 
 }  // namespace
