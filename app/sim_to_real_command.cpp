@@ -25,6 +25,13 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// "2, 4"
+std::string joined(const std::vector<std::string>& riders) {
+  std::string list;
+  for (const std::string& r : riders) list += (list.empty() ? "" : ", ") + r;
+  return list;
+}
+
 }  // namespace
 
 int runSimToRealStudy(const QStringList& arguments) {
@@ -185,13 +192,10 @@ int runSimToRealStudy(const QStringList& arguments) {
   std::printf("fine-tuned wins on %d of %zu riders; gain mean %+.1f %%, median %+.1f %%\n", wins,
               gains.size(), mean_gain, median(gains));
   if (!failed.empty()) {
-    std::string list;
-    for (const std::string& r : failed) list += (list.empty() ? "" : ", ") + r;
-    std::printf("no result (counted as gain 0, no win): rider %s\n", list.c_str());
+    std::printf("no result (counted as gain 0, no win): rider %s\n", joined(failed).c_str());
   }
   if (!not_started.empty()) {
-    std::string list;
-    for (const std::string& r : not_started) list += (list.empty() ? "" : ", ") + r;
+    const std::string list = joined(not_started);
     std::printf("no win possible: neither pattern starts rider %s from the evaluation angle\n",
                 list.c_str());
   }
