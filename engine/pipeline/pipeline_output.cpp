@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "core/file_io.h"
+#include "pipeline/run_settings.h"
 #include "plot/report_plots.h"
 #include "session/recording_csv.h"
 #include "store/store.h"
@@ -71,6 +72,7 @@ Result<bool> writeDatabase(const PipelineResult& r, const ReportContext& c,
   run.label = "headless";
   run.seed = static_cast<std::int64_t>(c.options.seed);
   run.setup_id = setup_id;
+  run.settings_json = runSettingsJson(c.options);
   FES_TRY(run_id, db.insertPipelineRun(run));
   FES_TRY(model_based_id,
           db.insertPattern({r.model_based, store::PatternOrigin::model_based, std::nullopt}));
@@ -82,6 +84,7 @@ Result<bool> writeDatabase(const PipelineResult& r, const ReportContext& c,
   sac.produced_pattern_id = model_based_id;
   sac.agent.assign(r.training.agent.begin(), r.training.agent.end());
   sac.wall_s = r.training.wall_s;
+  sac.settings_json = sacSettingsJson(c.options);
   FES_TRY(sac_id, db.insertTrainingRun(sac));
   (void)sac_id;
   for (const SessionResult& s : r.sessions) {
@@ -117,6 +120,7 @@ Result<bool> writeDatabase(const PipelineResult& r, const ReportContext& c,
   if (fine_tuned_id > 0) cql.produced_pattern_id = fine_tuned_id;
   cql.agent.assign(r.finetune.agent.begin(), r.finetune.agent.end());
   cql.wall_s = r.finetune.wall_s;
+  cql.settings_json = cqlSettingsJson(c.options);
   FES_TRY(cql_id, db.insertTrainingRun(cql));
   (void)cql_id;
   int ordinal = 0;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "pipeline/run_settings.h"
+
 namespace fes::pipeline {
 
 namespace {
@@ -31,19 +33,7 @@ std::string reportJson(const PipelineResult& r, const ReportContext& c) {
   j["fescycle_version"] = c.version;
   j["setup"] = {{"name", c.setup.name}, {"source", c.setup_source}};
   j["rider"] = {{"spec", c.rider_spec}, {"description", r.rig}};
-  j["settings"] = {{"muscles", c.options.muscles},
-                   {"beta", c.options.beta},
-                   {"finetune_beta", sessionRewardBeta(c.options)},
-                   {"seed", c.options.seed},
-                   {"sessions", c.options.plan.sessions},
-                   {"session_s", c.options.plan.seconds},
-                   {"rest_between_sessions_s", c.options.plan.rest_s},
-                   {"assisted_start", c.options.session.assisted_start},
-                   {"evaluation_s", c.options.evaluation_s},
-                   {"evaluation_rest_s", c.options.evaluation_rest_s},
-                   {"finetune_steps", c.options.finetune.gradient_steps},
-                   {"cql_weight", c.options.finetune.cql.weight},
-                   {"return_steps", c.options.finetune.return_steps}};
+  j["settings"] = Json::parse(runSettingsJson(c.options));
   const Evaluation* model_based = findEvaluation(r, "model_based");
   const Evaluation* fine_tuned = findEvaluation(r, "fine_tuned");
   const Evaluation* emg = findEvaluation(r, "emg");

@@ -164,6 +164,18 @@ TEST_F(Headless, WritesPatternsRecordingsPlotsAndTheDatabase) {
   EXPECT_EQ(db->countRows("session_samples").value(), samples + 3 * 401);  // + evaluations
   EXPECT_EQ(db->countRows("evaluations").value(), 3);
   EXPECT_EQ(db->countRows("training_runs").value(), 2);  // SAC, then CQL
+  // each training run records the reward and settings that produced its pattern
+  const auto sac = db->loadTrainingRun(1);
+  const auto cql = db->loadTrainingRun(2);
+  ASSERT_TRUE(sac && cql);
+  const auto sac_settings = nlohmann::json::parse(sac->settings_json);
+  const auto cql_settings = nlohmann::json::parse(cql->settings_json);
+  EXPECT_EQ(sac_settings.at("seed"), 3);
+  EXPECT_EQ(sac_settings.at("beta"), j["settings"]["beta"]);
+  EXPECT_EQ(sac_settings.at("max_episodes"), 80);
+  EXPECT_EQ(cql_settings.at("finetune_beta"), j["settings"]["finetune_beta"]);
+  EXPECT_EQ(cql_settings.at("gradient_steps"), 200);
+  EXPECT_EQ(cql_settings.at("cql_weight"), j["settings"]["cql_weight"]);
   EXPECT_EQ(db->journalMode().value(), "wal");
 }
 
