@@ -13,6 +13,7 @@
 #include "pattern_text.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/pipeline_output.h"
+#include "pipeline_cli_options.h"
 #include "png_export.h"
 #include "progress_bar.h"
 #include "resource_paths.h"
@@ -34,75 +35,30 @@ int runHeadlessCommand(const QStringList& arguments) {
   const QCommandLineOption setup_opt = setupOption();
   const QCommandLineOption muscles_opt = musclesOption();
   const QCommandLineOption seed_opt = seedOption();
-  const QCommandLineOption beta_opt("beta", "Action penalty weight, 0-10.", "B", "1");
-  const QCommandLineOption finetune_beta_opt(
-      "finetune-beta", "Penalty weight of the sessions' reward only, 0-10 (default: --beta).", "B");
   const QCommandLineOption cyclist_opt(
       "cyclist", "Virtual cyclist: a profile (typical, weak, spastic, fatigable, model) or a seed.",
       "PROFILE|SEED", "typical");
   const QCommandLineOption out_opt("out", "Output folder.", "DIR", "fescycle-report");
-  const QCommandLineOption assist_opt("assisted-start",
-                                      "Start every session with an assisting push (discarded).");
-  const QCommandLineOption episodes_opt("max-episodes", "SAC episode budget, 10-2000.", "N",
-                                        QString::number(rl::TrainingOptions{}.max_episodes));
-  const QCommandLineOption finetune_opt(
-      "finetune-steps", "CQL gradient steps, 10-100000.", "N",
-      QString::number(rl::OfflineFineTuneOptions{}.gradient_steps));
-  const QCommandLineOption cql_weight_opt(
-      "cql-weight", "Weight of CQL's conservative term, 0-100 (0 = SAC).", "W",
-      QString::number(rl::OfflineFineTuneOptions{}.cql.weight));
-  const QCommandLineOption return_steps_opt(
-      "return-steps", "Steps of the fine-tuning's multi-step returns, 1-200.", "M",
-      QString::number(rl::OfflineFineTuneOptions{}.return_steps));
   const QCommandLineOption evaluation_opt("evaluation-seconds",
                                           "Length of each evaluation, 5-600 s.", "S", "30");
-  const QCommandLineOption discard_opt(
-      "discard-start-up",
-      "Leave the start-up samples (before the first revolution) out of the fine-tuning data.");
   const QCommandLineOption svg_only_opt("no-png", "Write the plots as SVG only.");
   const QCommandLineOption emg_opt("emg",
                                    "EMG recording (fescycle emg format): its pattern is "
                                    "evaluated beside the others.",
                                    "FILE.csv");
-  parser.addOptions({headless_opt, setup_opt, muscles_opt, seed_opt, beta_opt, finetune_beta_opt,
-                     cyclist_opt, out_opt, assist_opt, episodes_opt, finetune_opt, evaluation_opt,
-                     svg_only_opt, emg_opt, cql_weight_opt, return_steps_opt});
+  const PipelineCliOptions method;
+  parser.addOptions({headless_opt, setup_opt, muscles_opt, seed_opt, cyclist_opt, out_opt,
+                     evaluation_opt, svg_only_opt, emg_opt});
+  parser.addOptions(method.all());
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
 
-  int muscles = 2;
-  std::uint64_t seed = 1;
-  if (auto e = parseMuscles(parser.value(muscles_opt), &muscles); !e.empty()) return invalid(e);
-  if (auto e = parseSeed(parser.value(seed_opt), &seed); !e.empty()) return invalid(e);
-  double beta = 1.0, evaluation_s = 30.0;
-  int episodes = 0, finetune_steps = 0, return_steps = 0;
-  double finetune_beta = 1.0;
-  if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
-    return invalid("--beta = " + parser.value(beta_opt).toStdString() +
-                   " is outside the allowed range [0, 10]");
+  pipeline::PipelineOptions options;
+  if (auto e = parseMuscles(parser.value(muscles_opt), &options.muscles); !e.empty()) {
+    return invalid(e);
   }
-  if (parser.isSet(finetune_beta_opt) &&
-      !parseBoundedNumber(parser.value(finetune_beta_opt), 0.0, 10.0, &finetune_beta)) {
-    return invalid("--finetune-beta = " + parser.value(finetune_beta_opt).toStdString() +
-                   " is outside the allowed range [0, 10]");
-  }
-  if (!parseBoundedInteger(parser.value(episodes_opt), 10, 2000, &episodes)) {
-    return invalid("--max-episodes = " + parser.value(episodes_opt).toStdString() +
-                   " is not a whole number in [10, 2000]");
-  }
-  if (!parseBoundedInteger(parser.value(finetune_opt), 10, 100000, &finetune_steps)) {
-    return invalid("--finetune-steps = " + parser.value(finetune_opt).toStdString() +
-                   " is not a whole number in [10, 100000]");
-  }
-  double cql_weight = 0.0;
-  if (!parseBoundedNumber(parser.value(cql_weight_opt), 0.0, 100.0, &cql_weight)) {
-    return invalid("--cql-weight = " + parser.value(cql_weight_opt).toStdString() +
-                   " is outside the allowed range [0, 100]");
-  }
-  if (!parseBoundedInteger(parser.value(return_steps_opt), 1, 200, &return_steps)) {
-    return invalid("--return-steps = " + parser.value(return_steps_opt).toStdString() +
-                   " is not a whole number in [1, 200]");
-  }
-  if (!parseBoundedNumber(parser.value(evaluation_opt), 5.0, 600.0, &evaluation_s)) {
+  if (auto e = parseSeed(parser.value(seed_opt), &options.seed); !e.empty()) return invalid(e);
+  if (auto e = method.apply(parser, &options); !e.empty()) return invalid(e);
+  if (!parseBoundedNumber(parser.value(evaluation_opt), 5.0, 600.0, &options.evaluation_s)) {
     return invalid("--evaluation-seconds = " + parser.value(evaluation_opt).toStdString() +
                    " is outside the allowed range [5, 600] s");
   }
@@ -114,19 +70,6 @@ int runHeadlessCommand(const QStringList& arguments) {
   if (!model) return invalid(model.error());
   const double model_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - model_t0).count();
-
-  pipeline::PipelineOptions options;
-  options.muscles = muscles;
-  options.beta = beta;
-  if (parser.isSet(finetune_beta_opt)) options.finetune_beta = finetune_beta;
-  options.seed = seed;
-  options.training.max_episodes = episodes;
-  options.finetune.gradient_steps = finetune_steps;
-  options.evaluation_s = evaluation_s;
-  options.finetune.cql.weight = cql_weight;
-  options.finetune.return_steps = return_steps;
-  options.session.assisted_start = parser.isSet(assist_opt);
-  options.transitions.discard_start_up = parser.isSet(discard_opt);
   if (parser.isSet(emg_opt)) {
     const auto recording = emg::loadEmgRecording(parser.value(emg_opt).toStdString());
     if (!recording) return invalid(recording.error());
@@ -139,8 +82,8 @@ int runHeadlessCommand(const QStringList& arguments) {
   auto rig = devices::VirtualRig::create(setup.value(), cyclist, options.stimulation);
   if (!rig) return invalid("--cyclist: " + rig.error());
 
-  std::cerr << "fescycle: setup '" << setup->name << "', " << muscles << " muscles, seed " << seed
-            << ", rider: " << rig.value()->describe() << "\n";
+  std::cerr << "fescycle: setup '" << setup->name << "', " << options.muscles << " muscles, seed "
+            << options.seed << ", rider: " << rig.value()->describe() << "\n";
   std::map<pipeline::Stage, std::unique_ptr<ProgressBar>> bars;
   pipeline::Stage current = pipeline::Stage::model;
   auto stage_start = std::chrono::steady_clock::now();

@@ -11,6 +11,7 @@
 #include "exit_codes.h"
 #include "pattern_text.h"
 #include "pipeline/pipeline.h"
+#include "pipeline_cli_options.h"
 #include "virtual_rig/virtual_rig.h"
 
 namespace fes::app {
@@ -41,88 +42,39 @@ int runSimToRealStudy(const QStringList& arguments) {
   parser.addPositionalArgument("study", "the command");
   parser.addPositionalArgument("sim-to-real", "the study");
   const QCommandLineOption setup_opt = setupOption();
-  const QCommandLineOption muscles_opt("muscles", "2 or 3.", "N", "2");
-  const QCommandLineOption seed_opt("seed", "Training and fine-tuning seed.", "N", "1");
-  const QCommandLineOption beta_opt("beta", "Action penalty weight of the reward, 0-10.", "B", "1");
-  const QCommandLineOption finetune_beta_opt(
-      "finetune-beta", "Penalty weight of the sessions' reward only, 0-10 (default: --beta).", "B");
+  const QCommandLineOption muscles_opt = musclesOption();
+  const QCommandLineOption seed_opt = seedOption();
   const QCommandLineOption riders_opt("riders", "Number of seeded riders, 1-100.", "N", "10");
   const QCommandLineOption first_opt("first-rider", "Seed of the first rider.", "N", "1");
-  const QCommandLineOption steps_opt("finetune-steps", "CQL gradient steps, 10-100000.", "N",
-                                     QString::number(rl::OfflineFineTuneOptions{}.gradient_steps));
-  const QCommandLineOption weight_opt("cql-weight",
-                                      "Weight of CQL's conservative term, 0-100 (0 = SAC).", "W",
-                                      QString::number(rl::OfflineFineTuneOptions{}.cql.weight));
-  const QCommandLineOption return_steps_opt(
-      "return-steps", "Steps of the fine-tuning's multi-step returns, 1-200.", "M",
-      QString::number(rl::OfflineFineTuneOptions{}.return_steps));
-  const QCommandLineOption episodes_opt("max-episodes", "SAC episode budget, 10-2000.", "N",
-                                        QString::number(rl::TrainingOptions{}.max_episodes));
-  const QCommandLineOption assist_opt(
-      "assisted-start", "Start every session and evaluation with an assisting push (discarded).");
-  const QCommandLineOption discard_opt(
-      "discard-start-up",
-      "Leave the start-up samples (before the first revolution) out of the fine-tuning data.");
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
-  parser.addOptions({setup_opt, muscles_opt, seed_opt, beta_opt, finetune_beta_opt, riders_opt,
-                     first_opt, steps_opt, weight_opt, return_steps_opt, episodes_opt, assist_opt,
-                     discard_opt, out_opt});
+  const PipelineCliOptions method;
+  parser.addOptions({setup_opt, muscles_opt, seed_opt, riders_opt, first_opt, out_opt});
+  parser.addOptions(method.all());
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::cout << parser.helpText().toStdString();
     return kExitOk;
   }
-  double seed = 1, beta = 1.0, weight = 0;
-  int muscles = 2, riders = 10, first = 1, steps = 0, return_steps = 0, episodes = 0;
-  if (!parseBoundedInteger(parser.value(muscles_opt), 2, 3, &muscles)) {
-    return invalid("--muscles must be 2 or 3");
+  pipeline::PipelineOptions options;
+  if (auto e = parseMuscles(parser.value(muscles_opt), &options.muscles); !e.empty()) {
+    return invalid(e);
   }
-  if (!parseBoundedNumber(parser.value(seed_opt), 0, 9007199254740992.0, &seed)) {
-    return invalid("--seed is outside the allowed range [0, 2^53]");
-  }
-  if (!parseBoundedNumber(parser.value(beta_opt), 0.0, 10.0, &beta)) {
-    return invalid("--beta is outside the allowed range [0, 10]");
-  }
-  double finetune_beta = beta;
-  if (parser.isSet(finetune_beta_opt) &&
-      !parseBoundedNumber(parser.value(finetune_beta_opt), 0.0, 10.0, &finetune_beta)) {
-    return invalid("--finetune-beta is outside the allowed range [0, 10]");
-  }
+  if (auto e = parseSeed(parser.value(seed_opt), &options.seed); !e.empty()) return invalid(e);
+  if (auto e = method.apply(parser, &options); !e.empty()) return invalid(e);
+  int riders = 10, first = 1;
   if (!parseBoundedInteger(parser.value(riders_opt), 1, 100, &riders)) {
-    return invalid("--riders is not a whole number in [1, 100]");
+    return invalid("--riders = " + parser.value(riders_opt).toStdString() +
+                   " is not a whole number in [1, 100]");
   }
   if (!parseBoundedInteger(parser.value(first_opt), 0, 1000000000, &first)) {
-    return invalid("--first-rider is not a whole number in [0, 1e9]");
-  }
-  if (!parseBoundedInteger(parser.value(steps_opt), 10, 100000, &steps)) {
-    return invalid("--finetune-steps is not a whole number in [10, 100000]");
-  }
-  if (!parseBoundedNumber(parser.value(weight_opt), 0.0, 100.0, &weight)) {
-    return invalid("--cql-weight is outside the allowed range [0, 100]");
-  }
-  if (!parseBoundedInteger(parser.value(return_steps_opt), 1, 200, &return_steps)) {
-    return invalid("--return-steps is not a whole number in [1, 200]");
-  }
-  if (!parseBoundedInteger(parser.value(episodes_opt), 10, 2000, &episodes)) {
-    return invalid("--max-episodes is not a whole number in [10, 2000]");
+    return invalid("--first-rider = " + parser.value(first_opt).toStdString() +
+                   " is not a whole number in [0, 1e9]");
   }
   const std::string setup_path = parser.value(setup_opt).toStdString();
   const auto setup = loadSetup(setup_path);
   if (!setup) return invalid(setup.error());
   const auto model = CyclingModel::build(setup.value(), ModelOptions{}, setup_path);
   if (!model) return invalid(model.error());
-
-  pipeline::PipelineOptions options;
-  options.muscles = muscles;
-  options.seed = static_cast<std::uint64_t>(seed);
-  options.beta = beta;
-  if (parser.isSet(finetune_beta_opt)) options.finetune_beta = finetune_beta;
-  options.finetune.gradient_steps = steps;
-  options.finetune.cql.weight = weight;
-  options.finetune.return_steps = return_steps;
-  options.session.assisted_start = parser.isSet(assist_opt);
-  options.transitions.discard_start_up = parser.isSet(discard_opt);
-  options.training.max_episodes = episodes;
   rl::TrainingOptions training = options.training;
   training.muscles = options.muscles;
   training.beta = options.beta;
@@ -207,10 +159,10 @@ int runSimToRealStudy(const QStringList& arguments) {
     j["model_based"] = nlohmann::ordered_json::parse(toJson(trained.extracted.pattern));
     j["model_based_episodes"] = trained.episodes;
     j["riders"] = table;
-    j["beta"] = beta;
+    j["beta"] = options.beta;
     j["finetune_beta"] = pipeline::sessionRewardBeta(options);
-    j["cql_weight"] = weight;
-    j["return_steps"] = return_steps;
+    j["cql_weight"] = options.finetune.cql.weight;
+    j["return_steps"] = options.finetune.return_steps;
     j["assisted_start"] = options.session.assisted_start;
     j["discard_start_up"] = options.transitions.discard_start_up;
     j["wins"] = wins;
