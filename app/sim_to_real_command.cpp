@@ -75,10 +75,7 @@ int runSimToRealStudy(const QStringList& arguments) {
   if (!setup) return invalid(setup.error());
   const auto model = CyclingModel::build(setup.value(), ModelOptions{}, setup_path);
   if (!model) return invalid(model.error());
-  rl::TrainingOptions training = options.training;
-  training.muscles = options.muscles;
-  training.beta = options.beta;
-  training.seed = options.seed;
+  const rl::TrainingOptions training = pipeline::modelBasedTrainingOptions(options);
   std::fprintf(stderr, "sim-to-real: training the model-based pattern once (seed %llu)\n",
                static_cast<unsigned long long>(options.seed));
   const rl::TrainingResult trained = rl::trainModelBasedPattern(model.value(), training);

@@ -60,6 +60,14 @@ double sessionRewardBeta(const PipelineOptions& options) {
   return options.finetune_beta.value_or(options.beta);
 }
 
+rl::TrainingOptions modelBasedTrainingOptions(const PipelineOptions& options) {
+  rl::TrainingOptions training = options.training;
+  training.muscles = options.muscles;
+  training.beta = options.beta;
+  training.seed = options.seed;
+  return training;
+}
+
 const char* toString(Stage stage) {
   switch (stage) {
     case Stage::model:
@@ -128,10 +136,7 @@ Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRi
 
   // 1. model-based pattern
   auto t0 = Clock::now();
-  rl::TrainingOptions training = options.training;
-  training.muscles = options.muscles;
-  training.beta = options.beta;
-  training.seed = options.seed;
+  rl::TrainingOptions training = modelBasedTrainingOptions(options);
   training.cancel = options.cancel;
   training.progress = [&](int episode, int max_episodes, double, double best, double) {
     report(options, Stage::training, static_cast<double>(episode) / max_episodes,

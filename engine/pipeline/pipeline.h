@@ -53,6 +53,9 @@ struct PipelineOptions {
 
 // The beta of the sessions' reward: finetune_beta when set, else beta.
 double sessionRewardBeta(const PipelineOptions& options);
+// The model-based training as the pipeline runs it: options.training with muscles, beta
+// and seed from the pipeline's own fields (no progress or cancellation).
+rl::TrainingOptions modelBasedTrainingOptions(const PipelineOptions& options);
 
 struct SessionResult {
   session::PlannedSession plan;
