@@ -5,16 +5,11 @@
 namespace fes::app {
 namespace {
 
-std::string outside(const QCommandLineParser& parser, const QCommandLineOption& option,
-                    const char* range) {
+// "--beta = 11 is outside the allowed range [0, 10]"
+std::string invalidValue(const QCommandLineParser& parser, const QCommandLineOption& option,
+                         const char* why) {
   return "--" + option.names().first().toStdString() + " = " + parser.value(option).toStdString() +
-         " is outside the allowed range " + range;
-}
-
-std::string notWhole(const QCommandLineParser& parser, const QCommandLineOption& option,
-                     const char* range) {
-  return "--" + option.names().first().toStdString() + " = " + parser.value(option).toStdString() +
-         " is not a whole number in " + range;
+         " " + why;
 }
 
 }  // namespace
@@ -48,23 +43,23 @@ std::string PipelineCliOptions::apply(const QCommandLineParser& parser,
   double beta_value = 1.0, finetune_beta_value = 1.0, weight = 0.0;
   int episodes = 0, steps = 0, returns = 0;
   if (!parseBoundedNumber(parser.value(beta), 0.0, 10.0, &beta_value)) {
-    return outside(parser, beta, "[0, 10]");
+    return invalidValue(parser, beta, "is outside the allowed range [0, 10]");
   }
   if (parser.isSet(finetune_beta) &&
       !parseBoundedNumber(parser.value(finetune_beta), 0.0, 10.0, &finetune_beta_value)) {
-    return outside(parser, finetune_beta, "[0, 10]");
+    return invalidValue(parser, finetune_beta, "is outside the allowed range [0, 10]");
   }
   if (!parseBoundedInteger(parser.value(max_episodes), 10, 2000, &episodes)) {
-    return notWhole(parser, max_episodes, "[10, 2000]");
+    return invalidValue(parser, max_episodes, "is not a whole number in [10, 2000]");
   }
   if (!parseBoundedInteger(parser.value(finetune_steps), 10, 100000, &steps)) {
-    return notWhole(parser, finetune_steps, "[10, 100000]");
+    return invalidValue(parser, finetune_steps, "is not a whole number in [10, 100000]");
   }
   if (!parseBoundedNumber(parser.value(cql_weight), 0.0, 100.0, &weight)) {
-    return outside(parser, cql_weight, "[0, 100]");
+    return invalidValue(parser, cql_weight, "is outside the allowed range [0, 100]");
   }
   if (!parseBoundedInteger(parser.value(return_steps), 1, 200, &returns)) {
-    return notWhole(parser, return_steps, "[1, 200]");
+    return invalidValue(parser, return_steps, "is not a whole number in [1, 200]");
   }
   options->beta = beta_value;
   if (parser.isSet(finetune_beta)) options->finetune_beta = finetune_beta_value;

@@ -44,8 +44,9 @@ std::string validateOptions(const PipelineOptions& options) {
   if (options.muscles != 2 && options.muscles != 3) {
     return "pipeline: muscles must be 2 or 3, got " + std::to_string(options.muscles);
   }
+  const double session_beta = sessionRewardBeta(options);
   if (!(options.beta >= 0.0 && options.beta <= 10.0) ||
-      !(sessionRewardBeta(options) >= 0.0 && sessionRewardBeta(options) <= 10.0)) {
+      !(session_beta >= 0.0 && session_beta <= 10.0)) {
     return "pipeline: beta and finetune_beta must be in [0, 10]";
   }
   if (!(options.evaluation_s >= 5.0 && options.evaluation_s <= 600.0)) {
