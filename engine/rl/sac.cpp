@@ -120,6 +120,20 @@ void BasicSacAgent<Scalar>::act(const Scalar* state, Scalar* action_out, bool de
 }
 
 template <class Scalar>
+void BasicSacAgent<Scalar>::actWithNoise(const Scalar* state, const Scalar* eps,
+                                         Scalar* action_out) const {
+  const int n = config_.action_dim;
+  act_ws_.input().col(0) = Eigen::Map<const Vector>(state, config_.state_dim);
+  actor_.forward(act_ws_, 1);
+  const auto out = act_ws_.output(1);
+  for (int i = 0; i < n; ++i) {
+    const Scalar log_std =
+        std::clamp(out(n + i, 0), static_cast<Scalar>(range_.min), static_cast<Scalar>(range_.max));
+    action_out[i] = stableSigmoid(out(i, 0) + std::exp(log_std) * eps[i]);
+  }
+}
+
+template <class Scalar>
 void BasicSacAgent<Scalar>::actBatch(const Eigen::Ref<const Matrix>& states,
                                      Eigen::Ref<Matrix> actions, bool deterministic,
                                      std::mt19937_64& rng) const {

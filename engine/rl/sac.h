@@ -83,6 +83,9 @@ class BasicSacAgent {
   // draws eps from `rng`; deterministic returns sigmoid(mu) and leaves `rng` untouched.
   // Allocation-free; uses scratch inside the agent, so do not call it concurrently.
   void act(const Scalar* state, Scalar* action_out, bool deterministic, std::mt19937_64& rng) const;
+  // The stochastic action with given standard-normal noise (action_dim values): the same
+  // squashed Gaussian, for behaviour noise drawn elsewhere (e.g. colored_noise.h).
+  void actWithNoise(const Scalar* state, const Scalar* eps, Scalar* action_out) const;
   // Many states (state_dim x N) -> actions (action_dim x N), column by column as act().
   void actBatch(const Eigen::Ref<const Matrix>& states, Eigen::Ref<Matrix> actions,
                 bool deterministic, std::mt19937_64& rng) const;
