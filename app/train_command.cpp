@@ -126,6 +126,17 @@ int runTrainCommand(const QStringList& arguments) {
   t["test_episodes"] = result.test_episodes;
   t["wall_s"] = result.wall_s;
   t["timings_s"] = {{"simulation", result.simulation_s}, {"updates", result.update_s}};
+  // every SAC learner and which one's pattern was kept (timings above are summed over them)
+  t["kept_learner"] = result.kept_learner;
+  t["learners"] = nlohmann::ordered_json::array();
+  for (const auto& l : result.learners) {
+    t["learners"].push_back({{"seed", l.seed},
+                             {"episodes", l.episodes},
+                             {"selected_episode", l.selected_episode},
+                             {"mean_rpm", l.selected_score.mean_rpm},
+                             {"rides_cycling", l.selected_score.rides_cycling},
+                             {"wall_s", l.wall_s}});
+  }
   t["policy_curve"] = curveJson(result.extracted.curve, muscles);
   t["evaluation"] = {
       {"mean_rpm", score.mean_rpm}, {"rides_cycling", score.rides_cycling}, {"rides", score.rides}};

@@ -2,9 +2,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <numbers>
 #include <random>
+#include <stdexcept>
+#include <thread>
 
+#include "core/parallel.h"
+#include "rl/colored_noise.h"
 #include "rl/replay_buffer.h"
 #include "rl/sac.h"
 
@@ -14,9 +19,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-}  // namespace
-
-TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingOptions& options) {
+// One SAC learner from `seed`: episodes, tests, candidate selection (rides on
+// `ride_threads`); progress is reported only when `report` is set.
+TrainingResult trainLearner(const CyclingModel& model, const TrainingOptions& options,
+                            uint64_t seed, int ride_threads, bool report) {
   const auto t_start = Clock::now();
   CyclingEnvConfig env_config;
   env_config.muscles = options.muscles;
@@ -27,12 +33,15 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
   SacConfig sac_config = options.sac;
   sac_config.state_dim = ns;
   sac_config.action_dim = na;
-  sac_config.seed = options.seed;
+  sac_config.seed = seed;
+  if (std::isnan(sac_config.target_entropy)) {
+    sac_config.target_entropy = options.target_entropy_per_muscle * na;
+  }
   SacAgent agent(sac_config);
   ReplayBuffer buffer(static_cast<size_t>(options.max_episodes) * env_config.episode_steps * 2 + 16,
                       ns, na);
-  std::mt19937_64 env_rng(options.seed * 0x9E3779B97F4A7C15ull + 1);
-  std::mt19937_64 agent_rng(options.seed * 0x9E3779B97F4A7C15ull + 2);
+  std::mt19937_64 env_rng(seed * 0x9E3779B97F4A7C15ull + 1);
+  std::mt19937_64 agent_rng(seed * 0x9E3779B97F4A7C15ull + 2);
   std::uniform_real_distribution<float> uniform01(0.0f, 1.0f);
 
   TrainingResult result;
@@ -65,6 +74,13 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
     }
     const auto t_episode = Clock::now();
     env.reset(randomStartAngle(env_rng));
+    // per leg and muscle, one noise sequence over the episode (colored exploration)
+    std::vector<std::vector<double>> noise;
+    if (options.noise_exponent > 0.0 && episode > options.random_episodes) {
+      for (int k = 0; k < 2 * na; ++k) {
+        noise.push_back(coloredNoise(options.noise_exponent, env_config.episode_steps, agent_rng));
+      }
+    }
     double episode_return = 0.0;
     for (bool over = false; !over;) {
       if (episode <= options.random_episodes) {
@@ -72,6 +88,15 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
           a_right[i] = uniform01(agent_rng);
           a_left[i] = uniform01(agent_rng);
         }
+      } else if (!noise.empty()) {
+        const int t = env.stepsTaken();
+        float eps_right[kMaxMuscles], eps_left[kMaxMuscles];
+        for (int i = 0; i < na; ++i) {
+          eps_right[i] = static_cast<float>(noise[i][t]);
+          eps_left[i] = static_cast<float>(noise[na + i][t]);
+        }
+        agent.actWithNoise(env.rightState().values.data(), eps_right, a_right);
+        agent.actWithNoise(env.leftState().values.data(), eps_left, a_left);
       } else {
         agent.act(env.rightState().values.data(), a_right, false, agent_rng);
         agent.act(env.leftState().values.data(), a_left, false, agent_rng);
@@ -112,7 +137,7 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
         ExtractedPattern candidate = extractPattern(model, env_config, deterministicPolicy(agent));
         PatternScore score;
         if (!candidate.pattern.muscles.empty()) {
-          score = evaluatePattern(model, candidate.pattern, options.selection, options.threads);
+          score = evaluatePattern(model, candidate.pattern, options.selection, ride_threads);
         }
         const PatternScore& kept = result.selected_score;
         const bool better =
@@ -128,7 +153,7 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
       }
       if (stale_tests >= options.plateau_tests && episode >= options.min_episodes) break;
     }
-    if (options.progress) {
+    if (report && options.progress) {
       options.progress(episode, options.max_episodes, episode_return, best_test,
                        seconds(Clock::now() - t_start));
     }
@@ -142,6 +167,76 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
   }
   result.simulation_s = seconds(sim_time);
   result.update_s = seconds(update_time);
+  result.wall_s = seconds(Clock::now() - t_start);
+  return result;
+}
+
+// Learner k's seed: the given seed for the first (one learner is the plain SAC run),
+// a splitmix64 step away for the others.
+uint64_t learnerSeed(uint64_t seed, int k) {
+  if (k == 0) return seed;
+  uint64_t z = seed + static_cast<uint64_t>(k) * 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace
+
+TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingOptions& options) {
+  if (options.learners < 1) throw std::invalid_argument("TrainingOptions: learners must be >= 1");
+  const auto t_start = Clock::now();
+  const int n = options.learners;
+  std::vector<TrainingResult> runs(static_cast<size_t>(n));
+  // learners side by side, one thread each; the first on the calling thread so that
+  // progress is reported there. With fewer threads than learners they take turns.
+  const int concurrent = std::max(1, std::min(n, options.threads));
+  const int ride_threads = std::max(1, options.threads / concurrent);
+  const auto run = [&](int k) {
+    runs[static_cast<size_t>(k)] =
+        trainLearner(model, options, learnerSeed(options.seed, k), ride_threads, k == 0);
+  };
+  if (concurrent == 1 || n == 1) {
+    for (int k = 0; k < n; ++k) run(k);
+  } else {
+    std::exception_ptr error;
+    std::thread others([&] {
+      try {
+        runParallel(n - 1, concurrent - 1, [&](int k) { run(k + 1); });
+      } catch (...) {
+        error = std::current_exception();
+      }
+    });
+    try {
+      run(0);
+    } catch (...) {
+      others.join();
+      throw;
+    }
+    others.join();
+    if (error) std::rethrow_exception(error);
+  }
+  // the learner whose pattern starts from the most angles, then rides fastest; ties go
+  // to the earlier learner, so the result does not depend on the thread count
+  size_t best = 0;
+  for (size_t k = 1; k < runs.size(); ++k) {
+    const PatternScore &a = runs[k].selected_score, &b = runs[best].selected_score;
+    if (a.rides_cycling > b.rides_cycling ||
+        (a.rides_cycling == b.rides_cycling && a.mean_rpm > b.mean_rpm)) {
+      best = k;
+    }
+  }
+  TrainingResult result = runs[best];
+  result.kept_learner = static_cast<int>(best);
+  result.simulation_s = result.update_s = 0.0;
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const TrainingResult& r = runs[k];
+    result.learners.push_back({learnerSeed(options.seed, static_cast<int>(k)), r.episodes,
+                               r.selected_episode, r.selected_score, r.wall_s});
+    result.simulation_s += r.simulation_s;
+    result.update_s += r.update_s;
+    result.cancelled = result.cancelled || r.cancelled;
+  }
   result.wall_s = seconds(Clock::now() - t_start);
   return result;
 }

@@ -4,8 +4,9 @@
 // updates at the end of each episode, a deterministic test every 5 episodes, and a
 // plateau rule to stop. The best tested policy is turned into an ON/OFF pattern
 // (rules, measurements and what limits the result: rl/TRAINING.md).
-// SAC runs on the calling thread; only the selection rides of a candidate pattern use
-// `threads` (the result does not depend on it). Reports progress, honours cancellation.
+// The first learner runs on the calling thread (progress is reported from it), further
+// learners and the selection rides on `threads` (the result does not depend on it).
+// Honours cancellation.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -37,7 +38,15 @@ struct TrainingOptions {
   int test_starts = 4;            // deterministic test episodes from evenly spaced angles
   int random_episodes = 2;        // warm-up with uniform random actions
   int updates_per_episode = 100;  // gradient steps at the end of each episode
-  SacConfig sac;                  // hyper-parameters; dims and seed are set from the env
+  // Behaviour noise: 0 draws SAC's eps independently every step (white); > 0 draws, per
+  // leg and muscle, one sequence per episode with spectrum 1 / f^exponent (1: pink, 2:
+  // red), so exploration shifts a stimulation window coherently for a while instead of
+  // flickering it step by step (colored_noise.h; measured in rl/TRAINING.md).
+  double noise_exponent = 2.0;
+  // SAC's entropy target per muscle when sac.target_entropy is unset (the usual choice
+  // is -1 per action dimension); with red noise, -0.5 keeps exploring longer.
+  double target_entropy_per_muscle = -0.5;
+  SacConfig sac;  // hyper-parameters; dims and seed are set from the env
   // Which tested policy becomes the pattern: each test whose return is within
   // `candidate_fraction` of the best so far has its thresholded pattern ridden on the
   // model (`selection` protocol); the policy whose pattern starts from the most angles,
@@ -45,7 +54,12 @@ struct TrainingOptions {
   // policy, so that is what is compared.
   double candidate_fraction = 0.9;
   EvaluationProtocol selection{};
-  int threads = 2;  // for the selection rides
+  // Independent SAC learners (seeds derived from `seed`; the first uses `seed` itself),
+  // side by side on `threads`; the one whose pattern starts from the most angles, then
+  // rides fastest, is kept. SAC's outcome depends on its seed (paper: "the success may
+  // depend on the initialisation or happen by chance"); two learners use both cores.
+  int learners = 2;
+  int threads = 2;  // learners side by side, and the selection rides within each
   std::function<void(int episode, int max_episodes, double episode_return, double best_test_return,
                      double elapsed_s)>
       progress;
@@ -66,6 +80,16 @@ struct TrainingResult {
   // the full 8-start evaluation, so callers need not ride it again)
   PatternScore selected_score;
   std::string agent;  // serialised best agent
+  // every learner, in order; the fields above are the kept one's, except wall_s (the
+  // whole call) and simulation_s / update_s (summed over the learners)
+  struct Learner {
+    uint64_t seed = 0;
+    int episodes = 0, selected_episode = 0;
+    PatternScore selected_score;
+    double wall_s = 0.0;
+  };
+  std::vector<Learner> learners;
+  int kept_learner = 0;
 };
 
 TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingOptions& options);

@@ -116,6 +116,12 @@ TEST(CliTrain, WritesPatternAndTrainingFiles) {
   }
   EXPECT_LE(j["episodes"].get<int>(), 50);
   EXPECT_EQ(j["episode_returns"].size(), j["episodes"].get<size_t>());
+  // two SAC learners; the kept one's curves are the ones above
+  ASSERT_EQ(j["learners"].size(), 2u);
+  const int kept = j["kept_learner"].get<int>();
+  ASSERT_TRUE(kept == 0 || kept == 1);
+  EXPECT_EQ(j["learners"][kept]["episodes"], j["episodes"]);
+  EXPECT_EQ(j["learners"][0]["seed"], 1);
   std::ifstream p(out / "pattern.json");
   const auto pj = nlohmann::json::parse(p);
   EXPECT_EQ(pj["format"], "fescycle.pattern/1");

@@ -161,7 +161,21 @@ TEST_F(Headless, WritesPatternsRecordingsPlotsAndTheDatabase) {
   int samples = 0;
   for (const auto& s : j["sessions"]) samples += s["samples"].get<int>();
   EXPECT_EQ(db->countRows("transitions").value(), j["transitions"].get<int>());
-  EXPECT_EQ(db->countRows("session_samples").value(), samples + 3 * 401);  // + evaluations
+  // + the three evaluations: 401 rows each unless the safety layer stopped one early (a
+  // stalled rider; on this reduced budget the fine-tuned pattern can be all ON)
+  int evaluation_rows = 0;
+  for (const char* name : {"model_based", "fine_tuned", "emg"}) {
+    std::ifstream evaluation(*out_ / ("recordings/evaluation_" + std::string(name) + ".csv"));
+    int n = -1;
+    while (std::getline(evaluation, line)) ++n;
+    if (j[name]["stopped_by_safety"].get<bool>()) {
+      EXPECT_LT(n, 401) << name;
+    } else {
+      EXPECT_EQ(n, 401) << name;
+    }
+    evaluation_rows += n;
+  }
+  EXPECT_EQ(db->countRows("session_samples").value(), samples + evaluation_rows);
   EXPECT_EQ(db->countRows("evaluations").value(), 3);
   EXPECT_EQ(db->countRows("training_runs").value(), 2);  // SAC, then CQL
   // each training run records the reward and settings that produced its pattern

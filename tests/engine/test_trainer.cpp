@@ -31,6 +31,37 @@ TEST(Trainer, SameSeedGivesAByteIdenticalPattern) {
   EXPECT_NE(a.episode_returns, c.episode_returns);
 }
 
+// Two learners side by side or in turn give the same result; the kept one is the best
+// by (starts, cadence), and the first learner uses the given seed.
+TEST(Trainer, LearnersAreKeptByTheirPatternAndIndependentOfThreads) {
+  fes::rl::TrainingOptions o;
+  o.seed = 5;
+  o.max_episodes = 25;
+  o.min_episodes = 25;
+  o.threads = 2;
+  const auto parallel = fes::rl::trainModelBasedPattern(model(), o);
+  o.threads = 1;
+  const auto serial = fes::rl::trainModelBasedPattern(model(), o);
+  EXPECT_EQ(fes::toJson(parallel.extracted.pattern), fes::toJson(serial.extracted.pattern));
+  EXPECT_EQ(parallel.agent, serial.agent);
+  ASSERT_EQ(parallel.learners.size(), 2u);
+  EXPECT_EQ(parallel.learners[0].seed, 5u);
+  EXPECT_NE(parallel.learners[1].seed, 5u);
+  const auto& kept = parallel.learners[static_cast<size_t>(parallel.kept_learner)];
+  for (const auto& l : parallel.learners) {
+    EXPECT_TRUE(kept.selected_score.rides_cycling > l.selected_score.rides_cycling ||
+                (kept.selected_score.rides_cycling == l.selected_score.rides_cycling &&
+                 kept.selected_score.mean_rpm >= l.selected_score.mean_rpm));
+  }
+  EXPECT_DOUBLE_EQ(parallel.selected_score.mean_rpm, kept.selected_score.mean_rpm);
+  // one learner is the plain run of the first learner's seed
+  o.learners = 1;
+  const auto single = fes::rl::trainModelBasedPattern(model(), o);
+  EXPECT_DOUBLE_EQ(single.selected_score.mean_rpm, parallel.learners[0].selected_score.mean_rpm);
+  o.learners = 0;
+  EXPECT_THROW(fes::rl::trainModelBasedPattern(model(), o), std::invalid_argument);
+}
+
 TEST(Trainer, RecordsEpisodesTestsAndStopsOnItsBudgetOrPlateau) {
   fes::rl::TrainingOptions o;
   o.max_episodes = 20;
@@ -75,10 +106,9 @@ TEST(Trainer, CancellationStopsPromptly) {
 }
 
 // The reduced robustness study (first two cases of `fescycle study robustness`, same
-// seeds): the learned pattern starts from all 8 angles. The issue's target of 90 % of
-// the direct-search baseline's cadence is met for two muscles (0.906) but NOT for three
-// (0.819; at beta 1 the learned windows stay narrower, see the issue note); this guards
-// the present level, 78 %, against regressions.
+// seeds): the learned pattern starts from all 8 angles and reaches the issue's 90 % of
+// the direct-search baseline's cadence (measured 0.972 and 0.915 with red exploration
+// noise and two learners; the full 20-case table is in rl/TRAINING.md).
 TEST(RobustnessStudy, DefaultSetupLearnedPatternsStartEverywhereAndKeepTheirLevel) {
   fes::study::RobustnessOptions o;
   const auto cases = fes::study::runRobustnessStudy({fes::Setup{}}, o);
@@ -90,7 +120,7 @@ TEST(RobustnessStudy, DefaultSetupLearnedPatternsStartEverywhereAndKeepTheirLeve
         c.setup_name.c_str(), c.muscles, c.learned_score.mean_rpm, c.learned_score.rides_cycling,
         c.baseline_score.mean_rpm, c.ratio(), c.episodes, c.train_wall_s);
     EXPECT_EQ(c.learned_score.rides_cycling, 8) << c.muscles;
-    EXPECT_GE(c.ratio(), 0.78) << c.muscles;
+    EXPECT_GE(c.ratio(), 0.90) << c.muscles;
   }
 }
 
