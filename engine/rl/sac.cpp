@@ -105,18 +105,17 @@ template <class Scalar>
 void BasicSacAgent<Scalar>::act(const Scalar* state, Scalar* action_out, bool deterministic,
                                 std::mt19937_64& rng) const {
   const int n = config_.action_dim;
+  if (!deterministic) {
+    // one standard normal per muscle, in order: the stream act() has always drawn
+    Scalar eps[kMaxReplayActionDim];
+    for (int i = 0; i < n; ++i) eps[i] = static_cast<Scalar>(standardNormal(rng));
+    actWithNoise(state, eps, action_out);
+    return;
+  }
   act_ws_.input().col(0) = Eigen::Map<const Vector>(state, config_.state_dim);
   actor_.forward(act_ws_, 1);
   const auto out = act_ws_.output(1);
-  for (int i = 0; i < n; ++i) {
-    Scalar u = out(i, 0);
-    if (!deterministic) {
-      const Scalar log_std = std::clamp(out(n + i, 0), static_cast<Scalar>(range_.min),
-                                        static_cast<Scalar>(range_.max));
-      u += std::exp(log_std) * static_cast<Scalar>(standardNormal(rng));
-    }
-    action_out[i] = stableSigmoid(u);
-  }
+  for (int i = 0; i < n; ++i) action_out[i] = stableSigmoid(out(i, 0));
 }
 
 template <class Scalar>

@@ -19,6 +19,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+// Which pattern the rider is better served by: the one that starts from more angles,
+// then the faster one (ties keep the incumbent).
+bool ridesBetter(const PatternScore& candidate, const PatternScore& incumbent) {
+  return candidate.rides_cycling > incumbent.rides_cycling ||
+         (candidate.rides_cycling == incumbent.rides_cycling &&
+          candidate.mean_rpm > incumbent.mean_rpm);
+}
+
 // One SAC learner from `seed`: episodes, tests, candidate selection (rides on
 // `ride_threads`); progress is reported only when `report` is set.
 TrainingResult trainLearner(const CyclingModel& model, const TrainingOptions& options,
@@ -139,11 +147,7 @@ TrainingResult trainLearner(const CyclingModel& model, const TrainingOptions& op
         if (!candidate.pattern.muscles.empty()) {
           score = evaluatePattern(model, candidate.pattern, options.selection, ride_threads);
         }
-        const PatternScore& kept = result.selected_score;
-        const bool better =
-            score.rides_cycling > kept.rides_cycling ||
-            (score.rides_cycling == kept.rides_cycling && score.mean_rpm > kept.mean_rpm);
-        if (result.agent.empty() || better) {
+        if (result.agent.empty() || ridesBetter(score, result.selected_score)) {
           result.agent = agent.serialize();
           result.extracted = std::move(candidate);
           result.selected_episode = episode;
@@ -220,11 +224,7 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
   // to the earlier learner, so the result does not depend on the thread count
   size_t best = 0;
   for (size_t k = 1; k < runs.size(); ++k) {
-    const PatternScore &a = runs[k].selected_score, &b = runs[best].selected_score;
-    if (a.rides_cycling > b.rides_cycling ||
-        (a.rides_cycling == b.rides_cycling && a.mean_rpm > b.mean_rpm)) {
-      best = k;
-    }
+    if (ridesBetter(runs[k].selected_score, runs[best].selected_score)) best = k;
   }
   TrainingResult result = runs[best];
   result.kept_learner = static_cast<int>(best);
