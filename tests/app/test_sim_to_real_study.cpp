@@ -20,21 +20,37 @@ fs::path scratch(const std::string& name) {
   return fes::testing::scratchPath("fescycle_sim_to_real", name);
 }
 
+// The study run with `options`, writing scratch file `name`, and its JSON (null when the
+// run did not exit 0; the failure is recorded).
+struct StudyRun {
+  fes::testing::CliRun run;
+  nlohmann::json json;
+};
+StudyRun runStudy(const std::string& options, const std::string& name) {
+  const fs::path out = scratch(name);
+  fs::remove(out);
+  StudyRun s{fes::testing::runFescycle("study sim-to-real " + options + " --out " + out.string(),
+                                       scratch("")),
+             nullptr};
+  EXPECT_EQ(s.run.exit_code, 0) << s.run.err;
+  if (s.run.exit_code == 0) {
+    std::ifstream in(out);
+    s.json = nlohmann::json::parse(in);
+  }
+  return s;
+}
+
 // below this a rider is not cycling (the study's rule, sim_to_real_command.cpp)
 constexpr double kCyclingRpm = 5.0;
 
 TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRows) {
-  const fs::path out = scratch("study.json");
-  fs::remove(out);
-  const auto r = fes::testing::runFescycle(
-      "study sim-to-real --riders 3 --first-rider 5 --seed 2 --beta 0.25 --finetune-beta 0.5 "
-      "--max-episodes 30 "
-      "--finetune-steps 300 --cql-weight 1.5 --return-steps 4 --assisted-start --out " +
-          out.string(),
-      scratch(""));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ifstream in(out);
-  const auto j = nlohmann::json::parse(in);
+  const StudyRun study = runStudy(
+      "--riders 3 --first-rider 5 --seed 2 --beta 0.25 --finetune-beta 0.5 --max-episodes 30 "
+      "--finetune-steps 300 --cql-weight 1.5 --return-steps 4 --assisted-start",
+      "study.json");
+  ASSERT_FALSE(study.json.is_null());
+  const auto& r = study.run;
+  const auto& j = study.json;
   EXPECT_EQ(j.at("format"), "fescycle.sim-to-real/1");
   EXPECT_EQ(j.at("seed"), 2);
   EXPECT_DOUBLE_EQ(j.at("beta").get<double>(), 0.25);
@@ -87,16 +103,12 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
 // in CQL.md); with the start-up samples discarded it leaves no transitions. The study
 // records that rider as a result (no fine-tuned pattern, gain 0, no win) and goes on.
 TEST(SimToRealStudy, RiderWithoutUsableSessionsIsRecordedAndTheStudyGoesOn) {
-  const fs::path out = scratch("study_no_data.json");
-  fs::remove(out);
-  const auto r = fes::testing::runFescycle(
-      "study sim-to-real --riders 2 --first-rider 19 --discard-start-up --max-episodes 30 "
-      "--finetune-steps 100 --out " +
-          out.string(),
-      scratch(""));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ifstream in(out);
-  const auto j = nlohmann::json::parse(in);
+  const StudyRun study = runStudy(
+      "--riders 2 --first-rider 19 --discard-start-up --max-episodes 30 --finetune-steps 100",
+      "study_no_data.json");
+  ASSERT_FALSE(study.json.is_null());
+  const auto& r = study.run;
+  const auto& j = study.json;
   ASSERT_EQ(j.at("riders").size(), 2u);
   EXPECT_FALSE(j["riders"][0].contains("error")) << j["riders"][0].dump();
   const auto& failed = j["riders"][1];
