@@ -32,6 +32,14 @@ Mlp<Scalar>::Mlp(std::vector<int> sizes, std::vector<Activation> activations)
 }
 
 template <class Scalar>
+void Mlp<Scalar>::setInputScale(Vector scale) {
+  if (scale.size() != 0 && scale.size() != inputSize()) {
+    throw std::invalid_argument("Mlp: input scale needs one factor per input");
+  }
+  input_scale_ = std::move(scale);
+}
+
+template <class Scalar>
 int Mlp<Scalar>::widestLayer() const {
   return *std::max_element(sizes_.begin(), sizes_.end());
 }
@@ -86,8 +94,13 @@ void checkWorkspace(const std::vector<int>& sizes, const MlpWorkspace<Scalar>& w
 template <class Scalar>
 void Mlp<Scalar>::forward(MlpWorkspace<Scalar>& ws, Eigen::Index batch) const {
   checkWorkspace(sizes_, ws, batch);
+  const bool scaled = input_scale_.size() != 0;
+  if (scaled) {
+    ws.scaled_input_.leftCols(batch).noalias() =
+        input_scale_.asDiagonal() * ws.activations_[0].leftCols(batch);
+  }
   for (int l = 0; l < numLayers(); ++l) {
-    auto in = ws.activations_[l].leftCols(batch);
+    auto in = (l == 0 && scaled ? ws.scaled_input_ : ws.activations_[l]).leftCols(batch);
     auto out = ws.activations_[l + 1].leftCols(batch);
     const ConstBiasMap b = bias(l);
     // the bias first, then the GEMM over the batch adds to it (an `=` product would
@@ -131,7 +144,8 @@ void Mlp<Scalar>::backward(MlpWorkspace<Scalar>& ws, Eigen::Index batch, Vector*
     if (param_grad != nullptr) {
       WeightMap gw = weightIn(*param_grad, l);
       BiasMap gb = biasIn(*param_grad, l);
-      const auto in = ws.activations_[l].leftCols(batch);
+      const bool scaled = l == 0 && input_scale_.size() != 0;
+      const auto in = (scaled ? ws.scaled_input_ : ws.activations_[l]).leftCols(batch);
       if (accumulate) {
         gw.noalias() += delta * in.transpose();
         gb.noalias() += delta.rowwise().sum();
@@ -144,8 +158,9 @@ void Mlp<Scalar>::backward(MlpWorkspace<Scalar>& ws, Eigen::Index batch, Vector*
       ws.deltas_[l - 1].leftCols(batch).noalias() = weight(l).transpose() * delta;
     } else if (input_grad) {
       const int rows = inputSize() - first_input;
-      ws.input_grad_.middleRows(first_input, rows).leftCols(batch).noalias() =
-          weight(0).rightCols(rows).transpose() * delta;
+      auto grad = ws.input_grad_.middleRows(first_input, rows).leftCols(batch);
+      grad.noalias() = weight(0).rightCols(rows).transpose() * delta;
+      if (input_scale_.size() != 0) grad = input_scale_.tail(rows).asDiagonal() * grad;
     }
   }
 }
@@ -221,6 +236,7 @@ MlpWorkspace<Scalar>::MlpWorkspace(const Mlp<Scalar>& net, Eigen::Index max_batc
     deltas_.push_back(Matrix::Zero(net.sizes()[l + 1], max_batch));
   }
   input_grad_ = Matrix::Zero(net.inputSize(), max_batch);
+  scaled_input_ = Matrix::Zero(net.inputSize(), max_batch);
 }
 
 template class Mlp<float>;

@@ -70,6 +70,12 @@ class Mlp {
   BiasMap biasIn(Vector& flat, int layer) const;
   ConstBiasMap biasIn(const Vector& flat, int layer) const;
 
+  // A fixed factor per input row, applied before the first layer (input normalisation,
+  // e.g. a cadence of ~10 rad/s beside sines of ~1); empty = inputs as given. Not a
+  // parameter and not part of write()/serialize(): the network's owner sets it.
+  void setInputScale(Vector scale);
+  const Vector& inputScale() const { return input_scale_; }
+
   // PyTorch's nn.Linear default: W and b uniform in +-1/sqrt(fan_in), layer by layer,
   // weights (column-major) before biases.
   void initPyTorchDefault(std::mt19937_64& rng);
@@ -104,6 +110,7 @@ class Mlp {
   std::vector<Activation> activations_;
   std::vector<Eigen::Index> offsets_;  // start of W_l in params_; b_l follows W_l
   Vector params_;
+  Vector input_scale_;
 };
 
 template <class Scalar>
@@ -133,6 +140,7 @@ class MlpWorkspace {
   std::vector<Matrix> activations_;  // [0] input, [l+1] output of layer l
   std::vector<Matrix> deltas_;       // [l] dLoss/d(output of layer l), then d(pre-activation)
   Matrix input_grad_;
+  Matrix scaled_input_;  // the first layer's input when the network scales its inputs
 };
 
 extern template class Mlp<float>;

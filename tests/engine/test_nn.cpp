@@ -123,6 +123,41 @@ TEST(NnGradient, TwoHiddenLayerMlpMatchesFiniteDifferences) {
   }
 }
 
+// An input scale is the same network on pre-scaled inputs (to the bit), and its input
+// gradient is with respect to the unscaled input (central differences).
+TEST(NnGradient, InputScaleIsThePrescaledNetworkAndItsGradientsMatch) {
+  std::mt19937_64 rng(13);
+  Mlp<double> plain({5, 16, 16, 3}, {Activation::relu, Activation::relu, Activation::identity});
+  plain.initPyTorchDefault(rng);
+  Mlp<double> scaled = plain;
+  VectorD scale(5);
+  scale << 1.0, 0.5, 0.2, 3.0, 1.0;
+  scaled.setInputScale(scale);
+  const MatrixD x = randomMatrix(5, 4, rng, 2.0);
+  const MatrixD c = randomMatrix(3, 4, rng);
+  const GradCheckResult r = gradCheck(scaled, x, c);
+  EXPECT_LT(r.max_param_error, 1e-4);
+  EXPECT_LT(r.max_input_error, 1e-4);
+
+  MlpWorkspace<double> ws_plain(plain, 4), ws_scaled(scaled, 4);
+  const MatrixD prescaled = scale.asDiagonal() * x;
+  EXPECT_EQ(weightedOutput(plain, ws_plain, prescaled, c), weightedOutput(scaled, ws_scaled, x, c));
+  EXPECT_EQ(ws_scaled.input().leftCols(4), x);  // the caller's input is left as written
+  ws_plain.outputGrad().leftCols(4) = c;
+  ws_scaled.outputGrad().leftCols(4) = c;
+  VectorD g_plain = VectorD::Zero(plain.numParams()), g_scaled = g_plain;
+  plain.backward(ws_plain, 4, &g_plain, false, true);
+  scaled.backward(ws_scaled, 4, &g_scaled, false, true);
+  EXPECT_EQ(g_plain, g_scaled);
+  const MatrixD chain = scale.asDiagonal() * ws_plain.inputGrad().leftCols(4);
+  EXPECT_EQ(ws_scaled.inputGrad().leftCols(4), chain);
+
+  EXPECT_THROW(scaled.setInputScale(VectorD::Ones(4)), std::invalid_argument);
+  scaled.setInputScale({});  // cleared: the plain network again
+  EXPECT_EQ(weightedOutput(scaled, ws_scaled, prescaled, c),
+            weightedOutput(plain, ws_plain, prescaled, c));
+}
+
 TEST(NnGradient, AccumulateAddsToTheGradient) {
   std::mt19937_64 rng(3);
   Mlp<double> net({3, 8, 2}, {Activation::relu, Activation::identity});
