@@ -12,7 +12,7 @@ namespace fes::rl {
 namespace {
 
 constexpr std::string_view kCqlTag = "fescycle.rl.cql-agent";
-constexpr std::uint32_t kCqlVersion = 1;
+constexpr std::uint32_t kCqlVersion = 2;  // 2: the SAC part has state_scale
 // the sample stream differs from the SAC noise stream even when both seeds are equal
 constexpr std::uint64_t kSampleSeedSalt = 0xc2b2ae3d27d4eb4full;
 
@@ -199,7 +199,10 @@ Result<BasicCqlAgent<Scalar>> BasicCqlAgent<Scalar>::deserialize(std::string_vie
   // the SAC part may have any shapes: read it into a default agent, then build the CQL
   // buffers around it
   BasicCqlAgent reader(SacConfig{}, CqlConfig{});
-  if (std::string problem = reader.readState(in); !problem.empty()) return Error{problem};
+  // the SAC part is in the format of the same version (2 added its state_scale)
+  if (std::string problem = reader.readState(in, opened->version); !problem.empty()) {
+    return Error{problem};
+  }
   if (!in.atEnd()) return Error{"cql agent: trailing bytes"};
   BasicCqlAgent agent(static_cast<const Base&>(reader), cql);
   agent.sample_rng_ = sample_rng;

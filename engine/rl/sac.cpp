@@ -11,7 +11,7 @@ namespace fes::rl {
 namespace {
 
 constexpr std::string_view kAgentTag = "fescycle.rl.sac-agent";
-constexpr std::uint32_t kAgentVersion = 1;
+constexpr std::uint32_t kAgentVersion = 2;  // 2: state_scale
 // a different stream than the weight initialisation, from the same seed
 constexpr std::uint64_t kNoiseSeedSalt = 0x9e3779b97f4a7c15ull;
 
@@ -21,16 +21,30 @@ const SacConfig& validated(const SacConfig& config) {
   return config;
 }
 
+// The input scale of a network whose input is the state followed by `extra` rows
+// (a critic's actions) left as they are; empty when the config has none.
+template <class Scalar>
+VectorX<Scalar> inputScale(const SacConfig& c, int extra) {
+  if (c.state_scale.empty()) return {};
+  VectorX<Scalar> scale = VectorX<Scalar>::Ones(c.state_dim + extra);
+  for (int i = 0; i < c.state_dim; ++i) scale[i] = static_cast<Scalar>(c.state_scale[i]);
+  return scale;
+}
+
 template <class Scalar>
 Mlp<Scalar> makeActor(const SacConfig& c) {
-  return Mlp<Scalar>({c.state_dim, c.hidden, c.hidden, 2 * c.action_dim},
-                     {Activation::relu, Activation::relu, Activation::identity});
+  Mlp<Scalar> net({c.state_dim, c.hidden, c.hidden, 2 * c.action_dim},
+                  {Activation::relu, Activation::relu, Activation::identity});
+  net.setInputScale(inputScale<Scalar>(c, 0));
+  return net;
 }
 
 template <class Scalar>
 Mlp<Scalar> makeCritic(const SacConfig& c) {
-  return Mlp<Scalar>({c.state_dim + c.action_dim, c.hidden, c.hidden, 1},
-                     {Activation::relu, Activation::relu, Activation::identity});
+  Mlp<Scalar> net({c.state_dim + c.action_dim, c.hidden, c.hidden, 1},
+                  {Activation::relu, Activation::relu, Activation::identity});
+  net.setInputScale(inputScale<Scalar>(c, c.action_dim));
+  return net;
 }
 
 template <class Scalar>
@@ -55,6 +69,14 @@ std::string validateSacConfig(const SacConfig& c) {
   }
   if (std::isinf(c.target_entropy)) return "target_entropy is infinite";
   if (!(c.log_std_min < c.log_std_max)) return "log_std_min must be below log_std_max";
+  if (!c.state_scale.empty()) {
+    if (static_cast<int>(c.state_scale.size()) != c.state_dim) {
+      return "state_scale needs one factor per state dimension";
+    }
+    for (const double v : c.state_scale) {
+      if (!(v > 0.0) || !std::isfinite(v)) return "a state_scale factor is not positive and finite";
+    }
+  }
   return {};
 }
 
@@ -388,6 +410,8 @@ void BasicSacAgent<Scalar>::writeState(ByteWriter& out) const {
     out.f64(v);
   }
   out.u64(c.seed);
+  out.u32(static_cast<std::uint32_t>(c.state_scale.size()));
+  for (const double v : c.state_scale) out.f64(v);
   out.i64(updates_);
   out.scalars(log_alpha_.data(), 1);
   std::ostringstream rng_text;
@@ -402,7 +426,7 @@ void BasicSacAgent<Scalar>::writeState(ByteWriter& out) const {
 }
 
 template <class Scalar>
-std::string BasicSacAgent<Scalar>::readState(ByteReader& in) {
+std::string BasicSacAgent<Scalar>::readState(ByteReader& in, std::uint32_t version) {
   std::uint32_t scalar_bytes = 0;
   if (!in.u32(scalar_bytes)) return "sac agent: truncated";
   if (scalar_bytes != sizeof(Scalar)) return "sac agent: stored with another scalar type";
@@ -414,6 +438,12 @@ std::string BasicSacAgent<Scalar>::readState(ByteReader& in) {
     in.f64(*v);
   }
   in.u64(c.seed);
+  if (version >= 2) {
+    std::uint32_t scales = 0;
+    if (!in.u32(scales) || scales > kMaxReplayStateDim) return "sac agent: bad state_scale";
+    c.state_scale.resize(scales);
+    for (double& v : c.state_scale) in.f64(v);
+  }
   if (!in.ok()) return "sac agent: truncated config";
   for (const std::uint32_t v : ints) {
     if (v > (1u << 20)) return "sac agent: implausible config";
@@ -437,7 +467,9 @@ std::string BasicSacAgent<Scalar>::readState(ByteReader& in) {
     auto read = Network::read(in);
     if (!read) return read.error();
     if (!read->sameShape(net)) return "sac agent: a network has the wrong shape";
+    auto scale = net.inputScale();  // from the config; not part of a network's bytes
     net = std::move(read).value();
+    net.setInputScale(std::move(scale));
     return {};
   };
   std::string problem = read_net(loaded.actor_);
@@ -472,7 +504,9 @@ Result<BasicSacAgent<Scalar>> BasicSacAgent<Scalar>::deserialize(std::string_vie
   auto opened = openBlob(blob, kAgentTag, kAgentVersion);
   if (!opened) return Error{opened.error()};
   ByteReader in(opened->payload);
-  if (std::string problem = agent.readState(in); !problem.empty()) return Error{problem};
+  if (std::string problem = agent.readState(in, opened->version); !problem.empty()) {
+    return Error{problem};
+  }
   if (!in.atEnd()) return Error{"sac agent: trailing bytes"};
   return agent;
 }

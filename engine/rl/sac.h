@@ -16,6 +16,7 @@
 #include <random>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/result.h"
 #include "rl/nn.h"
@@ -34,6 +35,10 @@ struct SacConfig {
   double target_entropy = NAN;                    // NAN -> -action_dim (standard)
   std::uint64_t seed = 1;                         // initial weights and the policy noise
   double log_std_min = -20.0, log_std_max = 2.0;  // clamp of the actor's log sigma
+  // Input normalisation: empty, or one positive factor per state dimension that every
+  // network applies to the state before its first layer (states are stored and passed
+  // in their own units; see Mlp::setInputScale).
+  std::vector<double> state_scale;
 
   double targetEntropy() const {
     return std::isnan(target_entropy) ? -static_cast<double>(action_dim) : target_entropy;
@@ -190,7 +195,8 @@ class BasicSacAgent {
 
   // The agent's payload inside a blob, for subclasses that add their own fields.
   void writeState(ByteWriter& out) const;
-  std::string readState(ByteReader& in);  // replaces *this on success
+  // replaces *this on success; `version` is the blob's (1: no state_scale)
+  std::string readState(ByteReader& in, std::uint32_t version);
 
  private:
   Eigen::Index checkedBatch(const BatchType& batch) const;

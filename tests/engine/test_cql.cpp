@@ -401,6 +401,39 @@ TEST(CqlPersistence, FromSacPreservesTheModelBasedAgentExactly) {
   EXPECT_FALSE(CqlAgent::fromSac(cql->serialize(), CqlConfig{}));  // a CQL blob is not SAC's
 }
 
+// A model-based agent with state_scale keeps it through fine-tuning: CQL on raw states
+// is CQL of the plain agent on pre-scaled states (its own sampling paths included).
+TEST(CqlInputScale, FineTuningKeepsTheModelBasedAgentsInputScale) {
+  SacConfig plain_config;
+  plain_config.seed = 9;
+  SacConfig scaled_config = plain_config;
+  scaled_config.state_scale = {1.0, 1.0, 0.2, 1.0, 1.0};
+  std::mt19937_64 rng(5);
+  std::vector<LegTransition> raw = randomTransitions(600, 5, 2, rng), prescaled = raw;
+  for (LegTransition& t : prescaled) {
+    t.state.values[2] *= 0.2f;
+    t.next_state.values[2] *= 0.2f;
+  }
+  ReplayBuffer raw_buffer(600, 5, 2), prescaled_buffer(600, 5, 2);
+  fillBuffer(raw_buffer, raw);
+  fillBuffer(prescaled_buffer, prescaled);
+  auto scaled_blob = CqlAgent::fromSac(SacAgent(scaled_config).serialize(), CqlConfig{});
+  auto plain_blob = CqlAgent::fromSac(SacAgent(plain_config).serialize(), CqlConfig{});
+  ASSERT_TRUE(scaled_blob && plain_blob);
+  CqlAgent scaled = std::move(scaled_blob).value(), plain = std::move(plain_blob).value();
+  std::mt19937_64 rng_a(4), rng_b(4);
+  for (int k = 0; k < 15; ++k) {
+    scaled.update(raw_buffer, rng_a);
+    plain.update(prescaled_buffer, rng_b);
+  }
+  EXPECT_TRUE(sameBits(scaled.actor().params(), plain.actor().params()));
+  EXPECT_TRUE(sameBits(scaled.critic(0).params(), plain.critic(0).params()));
+  EXPECT_TRUE(sameBits(scaled.critic(1).params(), plain.critic(1).params()));
+  auto restored = CqlAgent::deserialize(scaled.serialize());
+  ASSERT_TRUE(restored) << restored.error();
+  EXPECT_EQ(restored->config().state_scale, scaled_config.state_scale);
+}
+
 TEST(CqlPersistence, BlobRoundTripsAndContinuesToTheBit) {
   SacConfig config;
   config.state_dim = 6;

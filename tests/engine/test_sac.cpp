@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../support/allocation_counter.h"
+#include "rl/nn_serialize.h"
 #include "rl/replay_buffer.h"
 #include "rl/rng.h"
 #include "rl/sac.h"
@@ -501,6 +502,72 @@ TEST(SacPersistence, SaveLoadContinueEqualsUninterruptedTraining) {
   EXPECT_TRUE(sameAgentBits(continued, uninterrupted));
   EXPECT_TRUE(sameAgentBits(via_stream, uninterrupted));
   EXPECT_EQ(continued.serialize(), uninterrupted.serialize());
+}
+
+// state_scale (input normalisation) is exactly an agent without it on pre-scaled
+// states: acting, the critics and every update path, to the bit; it survives a blob.
+TEST(SacInputScale, IsTheSameAgentOnPrescaledStatesAndSurvivesABlob) {
+  SacConfig plain_config;
+  plain_config.seed = 21;
+  SacConfig scaled_config = plain_config;
+  scaled_config.state_scale = {1.0, 1.0, 0.2, 1.0, 0.5};
+  const auto prescale = [&](const float* s, float* out) {
+    for (int i = 0; i < 5; ++i) out[i] = static_cast<float>(scaled_config.state_scale[i]) * s[i];
+  };
+  std::mt19937_64 data_rng(47);
+  ReplayBuffer raw(1500, 5, 2), prescaled(1500, 5, 2);
+  for (int k = 0; k < 1500; ++k) {
+    float s[5], s2[5], a[2], ps[5], ps2[5];
+    fillStandardNormal(s, 5, data_rng);
+    fillStandardNormal(s2, 5, data_rng);
+    for (float& v : a) v = static_cast<float>(uniform01(data_rng));
+    const auto r = static_cast<float>(standardNormal(data_rng));
+    prescale(s, ps);
+    prescale(s2, ps2);
+    raw.add(s, a, r, s2, false);
+    prescaled.add(ps, a, r, ps2, false);
+  }
+  SacAgent scaled(scaled_config), plain(plain_config);
+  std::mt19937_64 rng_a(3), rng_b(3);
+  for (int k = 0; k < 40; ++k) {
+    scaled.update(raw, rng_a);
+    plain.update(prescaled, rng_b);
+  }
+  EXPECT_TRUE(sameAgentBits(scaled, plain));
+  float s[5] = {0.3f, -0.9f, 7.5f, 0.2f, 1.0f}, ps[5], a1[2], a2[2];
+  prescale(s, ps);
+  std::mt19937_64 unused(0);
+  scaled.act(s, a1, true, unused);
+  plain.act(ps, a2, true, unused);
+  EXPECT_EQ(std::memcmp(a1, a2, sizeof a1), 0);
+  EXPECT_EQ(scaled.q(s, a1), plain.q(ps, a1));
+
+  auto restored = SacAgent::deserialize(scaled.serialize());
+  ASSERT_TRUE(restored) << restored.error();
+  EXPECT_EQ(restored->config().state_scale, scaled_config.state_scale);
+  restored->act(s, a2, true, unused);
+  EXPECT_EQ(std::memcmp(a1, a2, sizeof a1), 0);
+
+  // a version-1 blob (written before state_scale: the same bytes without its count)
+  // still loads, as an agent without a scale
+  const std::string v2 = plain.serialize();
+  auto opened = openBlob(v2, "fescycle.rl.sac-agent", 2);
+  ASSERT_TRUE(opened) << opened.error();
+  std::string payload(opened->payload);
+  const std::size_t count_at = 4 + 4 * 4 + 9 * 8 + 8;  // after scalar size, ints, doubles, seed
+  ASSERT_EQ(payload.substr(count_at, 4), std::string(4, '\0'));
+  payload.erase(count_at, 4);
+  auto v1 = SacAgent::deserialize(sealBlob("fescycle.rl.sac-agent", 1, payload));
+  ASSERT_TRUE(v1) << v1.error();
+  EXPECT_TRUE(v1->config().state_scale.empty());
+  EXPECT_TRUE(sameAgentBits(v1.value(), plain));
+  EXPECT_EQ(v1->serialize(), v2);
+
+  SacConfig bad = scaled_config;
+  bad.state_scale = {1.0, 1.0, 0.2};
+  EXPECT_NE(validateSacConfig(bad), "");
+  bad.state_scale = {1.0, 1.0, 0.0, 1.0, 1.0};
+  EXPECT_NE(validateSacConfig(bad), "");
 }
 
 TEST(SacPersistence, DamagedOrMismatchedBlobsAreRejected) {
