@@ -62,6 +62,12 @@ EnvStep CyclingEnv::step(const float* action_right, const float* action_left) {
   return out;
 }
 
+std::vector<double> CyclingEnv::networkInputScale() const {
+  std::vector<double> scale(static_cast<size_t>(stateDim()), 1.0);
+  scale[2] = 1.0 / kTypicalCadenceRadS;  // s[2] is the cadence (observe)
+  return scale;
+}
+
 void CyclingEnv::observe(const float* last_right, const float* last_left) {
   const double theta = state_->crankAngle();
   const auto s = static_cast<float>(std::sin(theta));

@@ -8,6 +8,7 @@
 #include <array>
 #include <optional>
 #include <random>
+#include <vector>
 
 #include "model/cycling_state.h"
 
@@ -66,6 +67,11 @@ class CyclingEnv {
   int stepsTaken() const { return steps_; }
 
   static float reward(double next_cadence_rad_s, const float* action, int muscles, double beta);
+  // Input normalisation for the agent's networks (SacConfig::state_scale): the cadence
+  // divided by a typical 5 rad/s (48 RPM), so that every input is of order 1 like the
+  // sines and the activations. The state itself stays in rad/s.
+  static constexpr double kTypicalCadenceRadS = 5.0;
+  std::vector<double> networkInputScale() const;
 
  private:
   void observe(const float* last_right, const float* last_left);

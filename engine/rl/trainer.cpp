@@ -27,6 +27,21 @@ bool ridesBetter(const PatternScore& candidate, const PatternScore& incumbent) {
           candidate.mean_rpm > incumbent.mean_rpm);
 }
 
+// Whether a short screening ride shows that `pattern` cannot beat the kept pattern
+// (see TrainingOptions::screen_starts): only when the kept one starts from every angle.
+bool screenedOut(const CyclingModel& model, const Pattern& pattern, const PatternScore& kept,
+                 const TrainingOptions& options, int ride_threads) {
+  const EvaluationProtocol& full = options.selection;
+  if (options.screen_starts <= 0 || options.screen_starts >= full.start_angles ||
+      full.start_angles % options.screen_starts != 0 || kept.rides_cycling < full.start_angles) {
+    return false;
+  }
+  EvaluationProtocol screen = full;  // every (full / screen)-th start angle of the full protocol
+  screen.start_angles = options.screen_starts;
+  const PatternScore s = evaluatePattern(model, pattern, screen, ride_threads);
+  return s.rides_cycling < s.rides || s.mean_rpm < kept.mean_rpm - options.screen_margin_rpm;
+}
+
 // One SAC learner from `seed`: episodes, tests, candidate selection (rides on
 // `ride_threads`); progress is reported only when `report` is set.
 TrainingResult trainLearner(const CyclingModel& model, const TrainingOptions& options,
@@ -44,6 +59,9 @@ TrainingResult trainLearner(const CyclingModel& model, const TrainingOptions& op
   sac_config.seed = seed;
   if (std::isnan(sac_config.target_entropy)) {
     sac_config.target_entropy = options.target_entropy_per_muscle * na;
+  }
+  if (options.normalise_cadence && sac_config.state_scale.empty()) {
+    sac_config.state_scale = env.networkInputScale();
   }
   SacAgent agent(sac_config);
   ReplayBuffer buffer(static_cast<size_t>(options.max_episodes) * env_config.episode_steps * 2 + 16,
@@ -144,7 +162,8 @@ TrainingResult trainLearner(const CyclingModel& model, const TrainingOptions& op
         const auto t_select = Clock::now();
         ExtractedPattern candidate = extractPattern(model, env_config, deterministicPolicy(agent));
         PatternScore score;
-        if (!candidate.pattern.muscles.empty()) {
+        if (!candidate.pattern.muscles.empty() &&
+            !screenedOut(model, candidate.pattern, result.selected_score, options, ride_threads)) {
           score = evaluatePattern(model, candidate.pattern, options.selection, ride_threads);
         }
         if (result.agent.empty() || ridesBetter(score, result.selected_score)) {

@@ -46,6 +46,9 @@ struct TrainingOptions {
   // SAC's entropy target per muscle when sac.target_entropy is unset (the usual choice
   // is -1 per action dimension); with red noise, -0.5 keeps exploring longer.
   double target_entropy_per_muscle = -0.5;
+  // The networks see the cadence divided by a typical 5 rad/s (CyclingEnv::
+  // networkInputScale) unless sac.state_scale is set; false feeds it in rad/s.
+  bool normalise_cadence = true;
   SacConfig sac;  // hyper-parameters; dims and seed are set from the env
   // Which tested policy becomes the pattern: each test whose return is within
   // `candidate_fraction` of the best so far has its thresholded pattern ridden on the
@@ -54,6 +57,14 @@ struct TrainingOptions {
   // policy, so that is what is compared.
   double candidate_fraction = 0.9;
   EvaluationProtocol selection{};
+  // Screening before the full selection ride: a candidate is first ridden from
+  // `screen_starts` evenly spaced angles of the selection protocol; when the kept
+  // pattern already starts from every angle and the candidate either fails a screening
+  // start or rides more than `screen_margin_rpm` slower, it is not ridden further.
+  // Every pattern that starts rides into the same steady cycle, so its mean cadence
+  // hardly depends on the start (measured in rl/TRAINING.md). 0 rides every candidate fully.
+  int screen_starts = 2;
+  double screen_margin_rpm = 1.0;
   // Independent SAC learners (seeds derived from `seed`; the first uses `seed` itself),
   // side by side on `threads`; the one whose pattern starts from the most angles, then
   // rides fastest, is kept. SAC's outcome depends on its seed (paper: "the success may

@@ -105,6 +105,38 @@ TEST(Trainer, CancellationStopsPromptly) {
   EXPECT_EQ(r.episodes, 3);
 }
 
+// Screening (TrainingOptions::screen_starts) rides a candidate from 2 of the 8 angles
+// first and drops it if it is more than screen_margin_rpm slower than the kept pattern.
+// That is exact when a pattern's mean cadence hardly depends on its start: every start
+// rides into the same steady cycle. Checked on learned and direct-search patterns.
+TEST(Trainer, ScreeningRidesPredictTheFullSelectionRide) {
+  using fes::MuscleGroup;
+  const fes::rl::TrainingOptions o;
+  ASSERT_EQ(o.screen_starts, 2);
+  const std::vector<std::vector<fes::StimulationWindow>> windows = {
+      {{MuscleGroup::quadriceps, 277, 90, 1}, {MuscleGroup::hamstrings, 77, 189, 1}},
+      {{MuscleGroup::quadriceps, 243, 79, 1}, {MuscleGroup::hamstrings, 49, 204, 1}},
+      {{MuscleGroup::quadriceps, 263, 87, 1},
+       {MuscleGroup::hamstrings, 84, 196, 1},
+       {MuscleGroup::gluteus_maximus, 318, 84, 1}},
+      {{MuscleGroup::quadriceps, 236, 70, 1},
+       {MuscleGroup::hamstrings, 34, 212, 1},
+       {MuscleGroup::gluteus_maximus, 279, 89, 1}}};
+  for (const auto& w : windows) {
+    fes::Pattern pattern;
+    pattern.muscles = w;
+    const fes::PatternScore full = fes::evaluatePattern(model(), pattern, o.selection, 2);
+    fes::EvaluationProtocol screen = o.selection;
+    screen.start_angles = o.screen_starts;
+    const fes::PatternScore screened = fes::evaluatePattern(model(), pattern, screen, 2);
+    ASSERT_EQ(full.rides_cycling, 8) << w.size();
+    // the screening starts are the full protocol's 0 and 180 deg rides
+    EXPECT_EQ(screened.per_start[1].mean_rpm, full.per_start[4].mean_rpm);
+    EXPECT_LT(std::abs(screened.mean_rpm - full.mean_rpm), o.screen_margin_rpm)
+        << w.size() << " muscles: " << screened.mean_rpm << " vs " << full.mean_rpm;
+  }
+}
+
 // The reduced robustness study (first two cases of `fescycle study robustness`, same
 // seeds): the learned pattern starts from all 8 angles and reaches the 90 % of
 // the direct-search baseline's cadence (measured 0.972 and 0.915 with red exploration
