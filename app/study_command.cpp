@@ -38,7 +38,10 @@ int runStudyCommand(const QStringList& arguments) {
                                      "10");
   const QCommandLineOption beta_opt("beta", "Action penalty weight of the reward, 0-10.", "B", "1");
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
-  parser.addOptions({setups_opt, muscles_opt, seed_opt, limit_opt, beta_opt, out_opt});
+  const QCommandLineOption normalise_opt(
+      "normalise-cadence", "The networks see the cadence / 5 rad/s (see rl/TRAINING.md).");
+  parser.addOptions(
+      {setups_opt, muscles_opt, seed_opt, limit_opt, beta_opt, out_opt, normalise_opt});
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::cout << parser.helpText().toStdString();
@@ -49,6 +52,7 @@ int runStudyCommand(const QStringList& arguments) {
     return invalid("unknown study; available: robustness, sim-to-real");
   }
   study::RobustnessOptions options;
+  options.normalise_cadence = parser.isSet(normalise_opt);
   const QString m = parser.value(muscles_opt);
   if (m == "2") {
     options.muscle_settings = {2};

@@ -46,9 +46,12 @@ struct TrainingOptions {
   // SAC's entropy target per muscle when sac.target_entropy is unset (the usual choice
   // is -1 per action dimension); with red noise, -0.5 keeps exploring longer.
   double target_entropy_per_muscle = -0.5;
-  // The networks see the cadence divided by a typical 5 rad/s (CyclingEnv::
-  // networkInputScale) unless sac.state_scale is set; false feeds it in rad/s.
-  bool normalise_cadence = true;
+  // true: the networks see the cadence divided by a typical 5 rad/s (CyclingEnv::
+  // networkInputScale) unless sac.state_scale is set. Off by default: it lifts the
+  // robustness study (19 of 20 cases at >= 0.9 of the direct search, against 17) but the
+  // fine-tuning that starts from such an agent loses the sim-to-real study (7 of 10
+  // riders, mean -4.9 %; rl/TRAINING.md).
+  bool normalise_cadence = false;
   SacConfig sac;  // hyper-parameters; dims and seed are set from the env
   // Which tested policy becomes the pattern: each test whose return is within
   // `candidate_fraction` of the best so far has its thresholded pattern ridden on the

@@ -27,6 +27,7 @@ std::vector<RobustnessCase> runRobustnessStudy(const std::vector<Setup>& setups,
       train.seed = c.seed;
       train.beta = options.beta;
       train.max_episodes = options.max_episodes;
+      train.normalise_cadence = options.normalise_cadence;
       train.cancel = options.cancel;
       const rl::TrainingResult trained = rl::trainModelBasedPattern(model.value(), train);
       c.learned = trained.extracted.pattern;

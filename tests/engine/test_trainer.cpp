@@ -62,6 +62,24 @@ TEST(Trainer, LearnersAreKeptByTheirPatternAndIndependentOfThreads) {
   EXPECT_THROW(fes::rl::trainModelBasedPattern(model(), o), std::invalid_argument);
 }
 
+// normalise_cadence gives the agent the env's input scale (cadence / 5 rad/s); the
+// default leaves the inputs in their own units.
+TEST(Trainer, NormaliseCadenceScalesOnlyTheCadenceInput) {
+  fes::rl::TrainingOptions o;
+  o.max_episodes = 5;
+  o.min_episodes = 5;
+  o.learners = 1;
+  const auto plain = fes::rl::trainModelBasedPattern(model(), o);
+  o.normalise_cadence = true;
+  const auto scaled = fes::rl::trainModelBasedPattern(model(), o);
+  const auto plain_agent = fes::rl::SacAgent::deserialize(plain.agent);
+  const auto scaled_agent = fes::rl::SacAgent::deserialize(scaled.agent);
+  ASSERT_TRUE(plain_agent && scaled_agent);
+  EXPECT_TRUE(plain_agent->config().state_scale.empty());
+  EXPECT_EQ(scaled_agent->config().state_scale, (std::vector<double>{1.0, 1.0, 0.2, 1.0, 1.0}));
+  EXPECT_NE(plain.episode_returns, scaled.episode_returns);
+}
+
 TEST(Trainer, RecordsEpisodesTestsAndStopsOnItsBudgetOrPlateau) {
   fes::rl::TrainingOptions o;
   o.max_episodes = 20;
