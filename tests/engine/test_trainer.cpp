@@ -16,6 +16,14 @@ const fes::CyclingModel& model() {
   return m;
 }
 
+// Options for a run of exactly `episodes` episodes (the plateau rule cannot end it early).
+fes::rl::TrainingOptions exactly(int episodes) {
+  fes::rl::TrainingOptions o;
+  o.max_episodes = episodes;
+  o.min_episodes = episodes;
+  return o;
+}
+
 TEST(Trainer, SameSeedGivesAByteIdenticalPattern) {
   fes::rl::TrainingOptions o;
   o.seed = 7;
@@ -34,10 +42,8 @@ TEST(Trainer, SameSeedGivesAByteIdenticalPattern) {
 // Two learners side by side or in turn give the same result; the kept one is the best
 // by (starts, cadence), and the first learner uses the given seed.
 TEST(Trainer, LearnersAreKeptByTheirPatternAndIndependentOfThreads) {
-  fes::rl::TrainingOptions o;
+  fes::rl::TrainingOptions o = exactly(25);
   o.seed = 5;
-  o.max_episodes = 25;
-  o.min_episodes = 25;
   o.threads = 2;
   const auto parallel = fes::rl::trainModelBasedPattern(model(), o);
   o.threads = 1;
@@ -65,9 +71,7 @@ TEST(Trainer, LearnersAreKeptByTheirPatternAndIndependentOfThreads) {
 // normalise_cadence gives the agent the env's input scale (cadence / 5 rad/s); the
 // default leaves the inputs in their own units.
 TEST(Trainer, NormaliseCadenceScalesOnlyTheCadenceInput) {
-  fes::rl::TrainingOptions o;
-  o.max_episodes = 5;
-  o.min_episodes = 5;
+  fes::rl::TrainingOptions o = exactly(5);
   o.learners = 1;
   const auto plain = fes::rl::trainModelBasedPattern(model(), o);
   o.normalise_cadence = true;
@@ -81,9 +85,7 @@ TEST(Trainer, NormaliseCadenceScalesOnlyTheCadenceInput) {
 }
 
 TEST(Trainer, RecordsEpisodesTestsAndStopsOnItsBudgetOrPlateau) {
-  fes::rl::TrainingOptions o;
-  o.max_episodes = 20;
-  o.min_episodes = 20;
+  fes::rl::TrainingOptions o = exactly(20);
   int calls = 0;
   o.progress = [&](int, int, double, double, double) { ++calls; };
   const auto r = fes::rl::trainModelBasedPattern(model(), o);
@@ -100,10 +102,8 @@ TEST(Trainer, RecordsEpisodesTestsAndStopsOnItsBudgetOrPlateau) {
 // With a penalty far above the cadence every return is negative; the best tested
 // policy must still be kept (a relative "within 90 % of the best" once excluded it).
 TEST(Trainer, KeepsTheBestTestedPolicyWhenReturnsAreNegative) {
-  fes::rl::TrainingOptions o;
+  fes::rl::TrainingOptions o = exactly(10);
   o.beta = 10.0;
-  o.max_episodes = 10;
-  o.min_episodes = 10;
   const auto r = fes::rl::trainModelBasedPattern(model(), o);
   ASSERT_EQ(r.test_returns.size(), 2u);
   EXPECT_LT(std::max(r.test_returns[0], r.test_returns[1]), 0.0);
