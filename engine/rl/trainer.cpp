@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -27,19 +28,25 @@ bool ridesBetter(const PatternScore& candidate, const PatternScore& incumbent) {
           candidate.mean_rpm > incumbent.mean_rpm);
 }
 
-// Whether a short screening ride shows that `pattern` cannot beat the kept pattern
-// (see TrainingOptions::screen_starts): only when the kept one starts from every angle.
-bool screenedOut(const CyclingModel& model, const Pattern& pattern, const PatternScore& kept,
-                 const TrainingOptions& options, int ride_threads) {
+// The candidate's score under the selection protocol, or nothing when a short screening
+// ride shows that it cannot beat the kept pattern (see TrainingOptions::screen_starts;
+// only when the kept one starts from every angle). A candidate that passes is ridden
+// only from the starts the screening did not ride.
+std::optional<PatternScore> scoreCandidate(const CyclingModel& model, const Pattern& pattern,
+                                           const PatternScore& kept,
+                                           const TrainingOptions& options, int ride_threads) {
   const EvaluationProtocol& full = options.selection;
   if (options.screen_starts <= 0 || options.screen_starts >= full.start_angles ||
       full.start_angles % options.screen_starts != 0 || kept.rides_cycling < full.start_angles) {
-    return false;
+    return evaluatePattern(model, pattern, full, ride_threads);
   }
   EvaluationProtocol screen = full;  // every (full / screen)-th start angle of the full protocol
   screen.start_angles = options.screen_starts;
   const PatternScore s = evaluatePattern(model, pattern, screen, ride_threads);
-  return s.rides_cycling < s.rides || s.mean_rpm < kept.mean_rpm - options.screen_margin_rpm;
+  if (s.rides_cycling < s.rides || s.mean_rpm < kept.mean_rpm - options.screen_margin_rpm) {
+    return std::nullopt;
+  }
+  return completeEvaluation(model, pattern, full, s, ride_threads);
 }
 
 // One SAC learner from `seed`: episodes, tests, candidate selection (rides on
@@ -161,10 +168,11 @@ TrainingResult trainLearner(const CyclingModel& model, const TrainingOptions& op
       if (test >= best_test - (1.0 - options.candidate_fraction) * std::abs(best_test)) {
         const auto t_select = Clock::now();
         ExtractedPattern candidate = extractPattern(model, env_config, deterministicPolicy(agent));
-        PatternScore score;
-        if (!candidate.pattern.muscles.empty() &&
-            !screenedOut(model, candidate.pattern, result.selected_score, options, ride_threads)) {
-          score = evaluatePattern(model, candidate.pattern, options.selection, ride_threads);
+        PatternScore score;  // an empty or screened-out pattern rides nowhere
+        if (!candidate.pattern.muscles.empty()) {
+          score = scoreCandidate(model, candidate.pattern, result.selected_score, options,
+                                 ride_threads)
+                      .value_or(PatternScore{});
         }
         if (result.agent.empty() || ridesBetter(score, result.selected_score)) {
           result.agent = agent.serialize();

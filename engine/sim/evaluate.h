@@ -26,4 +26,13 @@ struct PatternScore {
 PatternScore evaluatePattern(const CyclingModel& model, const Pattern& pattern,
                              const EvaluationProtocol& protocol = {}, int threads = 1);
 
+// The score under `protocol` when `subset` is the score of the same pattern under a
+// coarser protocol (start_angles dividing protocol's, so its starts are every k-th of
+// protocol's; same seconds): only the missing starts are ridden. The result is, to the
+// bit, evaluatePattern(model, pattern, protocol). Throws std::invalid_argument when
+// `subset` does not fit `protocol`.
+PatternScore completeEvaluation(const CyclingModel& model, const Pattern& pattern,
+                                const EvaluationProtocol& protocol, const PatternScore& subset,
+                                int threads = 1);
+
 }  // namespace fes

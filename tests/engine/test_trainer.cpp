@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "rl/trainer.h"
 #include "search/direct_search.h"
@@ -152,7 +153,24 @@ TEST(Trainer, ScreeningRidesPredictTheFullSelectionRide) {
     EXPECT_EQ(screened.per_start[1].mean_rpm, full.per_start[4].mean_rpm);
     EXPECT_LT(std::abs(screened.mean_rpm - full.mean_rpm), o.screen_margin_rpm)
         << w.size() << " muscles: " << screened.mean_rpm << " vs " << full.mean_rpm;
+    // a candidate that passes is ridden only from the other 6 starts, to the same score
+    const fes::PatternScore completed =
+        fes::completeEvaluation(model(), pattern, o.selection, screened, 1);
+    EXPECT_EQ(completed.mean_rpm, full.mean_rpm);
+    EXPECT_EQ(completed.rides_cycling, full.rides_cycling);
+    ASSERT_EQ(completed.per_start.size(), full.per_start.size());
+    for (size_t k = 0; k < full.per_start.size(); ++k) {
+      EXPECT_EQ(completed.per_start[k].mean_rpm, full.per_start[k].mean_rpm) << k;
+      EXPECT_EQ(completed.per_start[k].revolutions, full.per_start[k].revolutions) << k;
+    }
   }
+  fes::EvaluationProtocol three = o.selection;
+  three.start_angles = 3;  // 3 starts are not every k-th of 8
+  fes::Pattern pattern;
+  pattern.muscles = windows[0];
+  const fes::PatternScore partial = fes::evaluatePattern(model(), pattern, three, 2);
+  EXPECT_THROW(fes::completeEvaluation(model(), pattern, o.selection, partial),
+               std::invalid_argument);
 }
 
 // The reduced robustness study (first two cases of `fescycle study robustness`, same
