@@ -34,8 +34,9 @@ PipelineCliOptions::PipelineCliOptions()
 }
 
 QList<QCommandLineOption> PipelineCliOptions::all() const {
-  return {beta,       finetune_beta, max_episodes,   finetune_steps,
-          cql_weight, return_steps,  assisted_start, discard_start_up};
+  return QList<QCommandLineOption>{beta,       finetune_beta, max_episodes,   finetune_steps,
+                                   cql_weight, return_steps,  assisted_start, discard_start_up} +
+         learners.all();
 }
 
 std::string PipelineCliOptions::apply(const QCommandLineParser& parser,
@@ -61,6 +62,9 @@ std::string PipelineCliOptions::apply(const QCommandLineParser& parser,
   if (!parseBoundedInteger(parser.value(return_steps), 1, 200, &returns)) {
     return invalidValue(parser, return_steps, "is not a whole number in [1, 200]");
   }
+  rl::TrainingOptions training = options->training;
+  if (auto e = learners.apply(parser, &training); !e.empty()) return e;
+  options->training = training;
   options->beta = beta_value;
   if (parser.isSet(finetune_beta)) options->finetune_beta = finetune_beta_value;
   options->training.max_episodes = episodes;

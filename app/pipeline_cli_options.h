@@ -7,6 +7,7 @@
 #include <QList>
 #include <string>
 
+#include "learner_cli_options.h"
 #include "pipeline/pipeline.h"
 
 namespace fes::app {
@@ -16,6 +17,7 @@ struct PipelineCliOptions {
 
   QCommandLineOption beta, finetune_beta, max_episodes, finetune_steps, cql_weight, return_steps,
       assisted_start, discard_start_up;
+  LearnerCliOptions learners;
 
   QList<QCommandLineOption> all() const;
   // Sets `options` from the parsed values. Empty on success; otherwise the message for

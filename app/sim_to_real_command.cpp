@@ -155,6 +155,9 @@ int runSimToRealStudy(const QStringList& arguments) {
     j["seed"] = options.seed;
     j["model_based"] = nlohmann::ordered_json::parse(toJson(trained.extracted.pattern));
     j["model_based_episodes"] = trained.episodes;
+    j["learners"] = options.training.learners;
+    j["cadence_input"] = rl::cadenceInputName(options.training.cadence_input);
+    j["kept_learner"] = trained.kept_learner;
     j["riders"] = table;
     j["beta"] = options.beta;
     j["finetune_beta"] = pipeline::sessionRewardBeta(options);

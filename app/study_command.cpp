@@ -10,6 +10,7 @@
 #include "cli_input.h"
 #include "core/file_io.h"
 #include "exit_codes.h"
+#include "learner_cli_options.h"
 #include "pattern_text.h"
 #include "resource_paths.h"
 #include "sim_to_real_command.h"
@@ -38,10 +39,9 @@ int runStudyCommand(const QStringList& arguments) {
                                      "10");
   const QCommandLineOption beta_opt("beta", "Action penalty weight of the reward, 0-10.", "B", "1");
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
-  const QCommandLineOption normalise_opt(
-      "normalise-cadence", "The networks see the cadence / 5 rad/s (see rl/TRAINING.md).");
-  parser.addOptions(
-      {setups_opt, muscles_opt, seed_opt, limit_opt, beta_opt, out_opt, normalise_opt});
+  const LearnerCliOptions learner_opts;
+  parser.addOptions({setups_opt, muscles_opt, seed_opt, limit_opt, beta_opt, out_opt});
+  parser.addOptions(learner_opts.all());
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::cout << parser.helpText().toStdString();
@@ -52,7 +52,10 @@ int runStudyCommand(const QStringList& arguments) {
     return invalid("unknown study; available: robustness, sim-to-real");
   }
   study::RobustnessOptions options;
-  options.normalise_cadence = parser.isSet(normalise_opt);
+  rl::TrainingOptions learners;
+  if (auto e = learner_opts.apply(parser, &learners); !e.empty()) return invalid(e);
+  options.learners = learners.learners;
+  options.cadence_input = learners.cadence_input;
   const QString m = parser.value(muscles_opt);
   if (m == "2") {
     options.muscle_settings = {2};

@@ -10,6 +10,7 @@
 #include "cli_input.h"
 #include "core/file_io.h"
 #include "exit_codes.h"
+#include "learner_cli_options.h"
 #include "progress_bar.h"
 #include "resource_paths.h"
 #include "rl/trainer.h"
@@ -46,7 +47,9 @@ int runTrainCommand(const QStringList& arguments) {
   const QCommandLineOption episodes_opt("max-episodes", "Episode budget, 10-2000.", "N",
                                         QString::number(rl::TrainingOptions{}.max_episodes));
   const QCommandLineOption out_opt("out", "Output folder (created if needed).", "DIR");
+  const LearnerCliOptions learner_opts;
   parser.addOptions({setup_opt, muscles_opt, seed_opt, beta_opt, episodes_opt, out_opt});
+  parser.addOptions(learner_opts.all());
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::cout << parser.helpText().toStdString();
@@ -67,6 +70,8 @@ int runTrainCommand(const QStringList& arguments) {
     return invalid("--max-episodes = " + parser.value(episodes_opt).toStdString() +
                    " is outside the allowed range [10, 2000]");
   }
+  rl::TrainingOptions options;
+  if (auto e = learner_opts.apply(parser, &options); !e.empty()) return invalid(e);
   if (!parser.isSet(out_opt)) return invalid("--out DIR is required");
   const std::string setup_path = parser.value(setup_opt).toStdString();
   const auto setup = loadSetup(setup_path);
@@ -79,7 +84,6 @@ int runTrainCommand(const QStringList& arguments) {
     return kExitFailure;
   }
 
-  rl::TrainingOptions options;
   options.muscles = muscles;
   options.beta = beta;
   options.seed = seed;
@@ -131,6 +135,8 @@ int runTrainCommand(const QStringList& arguments) {
   t["learners"] = nlohmann::ordered_json::array();
   for (const auto& l : result.learners) {
     t["learners"].push_back({{"seed", l.seed},
+                             {"cadence_input", rl::cadenceInputName(l.cadence_scaled ? rl::CadenceInput::scaled
+                                                                                  : rl::CadenceInput::rad_s)},
                              {"episodes", l.episodes},
                              {"selected_episode", l.selected_episode},
                              {"mean_rpm", l.selected_score.mean_rpm},

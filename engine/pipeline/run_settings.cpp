@@ -32,6 +32,8 @@ std::string sacSettingsJson(const PipelineOptions& o) {
                   {"min_episodes", t.min_episodes},
                   {"max_episodes", t.max_episodes},
                   {"updates_per_episode", t.updates_per_episode},
+                  {"learners", t.learners},
+                  {"cadence_input", rl::cadenceInputName(t.cadence_input)},
                   {"gamma", t.sac.gamma},
                   {"tau", t.sac.tau},
                   {"batch_size", t.sac.batch_size},

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <memory>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -49,162 +51,217 @@ std::optional<PatternScore> scoreCandidate(const CyclingModel& model, const Patt
   return completeEvaluation(model, pattern, full, s, ride_threads);
 }
 
-// One SAC learner from `seed`: episodes, tests, candidate selection (rides on
-// `ride_threads`); progress is reported only when `report` is set.
-TrainingResult trainLearner(const CyclingModel& model, const TrainingOptions& options,
-                            uint64_t seed, int ride_threads, bool report) {
-  const auto t_start = Clock::now();
-  CyclingEnvConfig env_config;
-  env_config.muscles = options.muscles;
-  env_config.beta = options.beta;
-  CyclingEnv env(model, env_config);
-  const int ns = env.stateDim(), na = env.actionDim();
+// One SAC learner, run an episode at a time (so that several can take turns on fewer
+// threads): episodes, tests, candidate selection (rides on `ride_threads`); progress is
+// reported only when `report` is set.
+class LearnerRun {
+ public:
+  LearnerRun(const CyclingModel& model, const TrainingOptions& options, const LearnerSpec& spec,
+             int ride_threads, bool report)
+      : model_(model),
+        options_(options),
+        env_config_(envConfig(options)),
+        env_(model, env_config_),
+        agent_(sacConfig(options, spec, env_)),
+        buffer_(static_cast<size_t>(options.max_episodes) * env_config_.episode_steps * 2 + 16,
+                env_.stateDim(), env_.actionDim()),
+        env_rng_(spec.seed * 0x9E3779B97F4A7C15ull + 1),
+        agent_rng_(spec.seed * 0x9E3779B97F4A7C15ull + 2),
+        ride_threads_(ride_threads),
+        report_(report),
+        t_start_(Clock::now()) {}
 
-  SacConfig sac_config = options.sac;
-  sac_config.state_dim = ns;
-  sac_config.action_dim = na;
-  sac_config.seed = seed;
-  if (std::isnan(sac_config.target_entropy)) {
-    sac_config.target_entropy = options.target_entropy_per_muscle * na;
-  }
-  if (options.normalise_cadence && sac_config.state_scale.empty()) {
-    sac_config.state_scale = env.networkInputScale();
-  }
-  SacAgent agent(sac_config);
-  ReplayBuffer buffer(static_cast<size_t>(options.max_episodes) * env_config.episode_steps * 2 + 16,
-                      ns, na);
-  std::mt19937_64 env_rng(seed * 0x9E3779B97F4A7C15ull + 1);
-  std::mt19937_64 agent_rng(seed * 0x9E3779B97F4A7C15ull + 2);
-  std::uniform_real_distribution<float> uniform01(0.0f, 1.0f);
+  bool done() const { return done_; }
+  int episodesRun() const { return result_.episodes; }
 
-  TrainingResult result;
-  double best_test = -1e300;
-  int stale_tests = 0;
-  float a_right[kMaxMuscles], a_left[kMaxMuscles];
-  Clock::duration sim_time{}, update_time{};
-
-  const auto run_test = [&]() {
-    double total = 0.0;
-    for (int k = 0; k < options.test_starts; ++k) {
-      env.reset((k + 0.5) * 2.0 * std::numbers::pi / options.test_starts);
-      double ret = 0.0;
-      for (bool over = false; !over;) {
-        agent.act(env.rightState().values.data(), a_right, true, agent_rng);
-        agent.act(env.leftState().values.data(), a_left, true, agent_rng);
-        const EnvStep r = env.step(a_right, a_left);
-        ret += 0.5 * (r.reward_right + r.reward_left);
-        over = r.episode_over;
-      }
-      total += ret;
+  // One episode, its updates, and every 5th a test (and, when it is good enough, the
+  // selection ride of its pattern). Sets done() at the budget, a plateau or cancellation.
+  void runEpisode() {
+    const int episode = result_.episodes + 1;
+    if (episode > options_.max_episodes) {
+      markDone();
+      return;
     }
-    return total / options.test_starts;
-  };
-
-  for (int episode = 1; episode <= options.max_episodes; ++episode) {
-    if (options.cancel && options.cancel->load()) {
-      result.cancelled = true;
-      break;
+    if (options_.cancel && options_.cancel->load()) {
+      result_.cancelled = true;
+      markDone();
+      return;
     }
+    const int na = env_.actionDim();
     const auto t_episode = Clock::now();
-    env.reset(randomStartAngle(env_rng));
+    env_.reset(randomStartAngle(env_rng_));
     // per leg and muscle, one noise sequence over the episode (colored exploration)
     std::vector<std::vector<double>> noise;
-    if (options.noise_exponent > 0.0 && episode > options.random_episodes) {
+    if (options_.noise_exponent > 0.0 && episode > options_.random_episodes) {
       for (int k = 0; k < 2 * na; ++k) {
-        noise.push_back(coloredNoise(options.noise_exponent, env_config.episode_steps, agent_rng));
+        noise.push_back(
+            coloredNoise(options_.noise_exponent, env_config_.episode_steps, agent_rng_));
       }
     }
+    float a_right[kMaxMuscles], a_left[kMaxMuscles];
     double episode_return = 0.0;
     for (bool over = false; !over;) {
-      if (episode <= options.random_episodes) {
+      if (episode <= options_.random_episodes) {
         for (int i = 0; i < na; ++i) {
-          a_right[i] = uniform01(agent_rng);
-          a_left[i] = uniform01(agent_rng);
+          a_right[i] = uniform01_(agent_rng_);
+          a_left[i] = uniform01_(agent_rng_);
         }
       } else if (!noise.empty()) {
-        const int t = env.stepsTaken();
+        const int t = env_.stepsTaken();
         float eps_right[kMaxMuscles], eps_left[kMaxMuscles];
         for (int i = 0; i < na; ++i) {
           eps_right[i] = static_cast<float>(noise[i][t]);
           eps_left[i] = static_cast<float>(noise[na + i][t]);
         }
-        agent.actWithNoise(env.rightState().values.data(), eps_right, a_right);
-        agent.actWithNoise(env.leftState().values.data(), eps_left, a_left);
+        agent_.actWithNoise(env_.rightState().values.data(), eps_right, a_right);
+        agent_.actWithNoise(env_.leftState().values.data(), eps_left, a_left);
       } else {
-        agent.act(env.rightState().values.data(), a_right, false, agent_rng);
-        agent.act(env.leftState().values.data(), a_left, false, agent_rng);
+        agent_.act(env_.rightState().values.data(), a_right, false, agent_rng_);
+        agent_.act(env_.leftState().values.data(), a_left, false, agent_rng_);
       }
-      const EnvStep r = env.step(a_right, a_left);
+      const EnvStep r = env_.step(a_right, a_left);
       // both legs' tuples; the time limit truncates the episode but is not a terminal
       // state, so done = false and the critic keeps bootstrapping
       for (const LegTransition& t : r.transitions) {
-        buffer.add(t.state.values.data(), t.action.data(), t.reward, t.next_state.values.data(),
-                   false);
+        buffer_.add(t.state.values.data(), t.action.data(), t.reward, t.next_state.values.data(),
+                    false);
       }
       episode_return += 0.5 * (r.reward_right + r.reward_left);
       over = r.episode_over;
     }
     const auto t_updates = Clock::now();
-    sim_time += t_updates - t_episode;
-    for (int u = 0; u < options.updates_per_episode; ++u) agent.update(buffer, agent_rng);
-    update_time += Clock::now() - t_updates;
-    result.episode_returns.push_back(episode_return);
-    result.episodes = episode;
+    sim_time_ += t_updates - t_episode;
+    for (int u = 0; u < options_.updates_per_episode; ++u) agent_.update(buffer_, agent_rng_);
+    update_time_ += Clock::now() - t_updates;
+    result_.episode_returns.push_back(episode_return);
+    result_.episodes = episode;
 
-    if (episode % options.test_every == 0) {
+    if (episode % options_.test_every == 0) {
       const auto t_test = Clock::now();
-      const double test = run_test();
-      sim_time += Clock::now() - t_test;
-      result.test_returns.push_back(test);
-      result.test_episodes.push_back(episode);
-      if (test > best_test + options.plateau_tolerance * std::abs(best_test)) {
-        stale_tests = 0;
+      const double test = runTest();
+      sim_time_ += Clock::now() - t_test;
+      result_.test_returns.push_back(test);
+      result_.test_episodes.push_back(episode);
+      if (test > best_test_ + options_.plateau_tolerance * std::abs(best_test_)) {
+        stale_tests_ = 0;
       } else {
-        ++stale_tests;
+        ++stale_tests_;
       }
-      if (test > best_test) best_test = test;
+      if (test > best_test_) best_test_ = test;
       // within the fraction of the best, measured on |best| so that the best test is
       // always a candidate, also when returns are negative (penalty above cadence)
-      if (test >= best_test - (1.0 - options.candidate_fraction) * std::abs(best_test)) {
+      if (test >= best_test_ - (1.0 - options_.candidate_fraction) * std::abs(best_test_)) {
         const auto t_select = Clock::now();
-        ExtractedPattern candidate = extractPattern(model, env_config, deterministicPolicy(agent));
-        PatternScore score;  // an empty or screened-out pattern rides nowhere
-        if (!candidate.pattern.muscles.empty()) {
-          score = scoreCandidate(model, candidate.pattern, result.selected_score, options,
-                                 ride_threads)
-                      .value_or(PatternScore{});
-        }
-        if (result.agent.empty() || ridesBetter(score, result.selected_score)) {
-          result.agent = agent.serialize();
-          result.extracted = std::move(candidate);
-          result.selected_episode = episode;
-          result.selected_score = std::move(score);
-        }
-        sim_time += Clock::now() - t_select;
+        selectCandidate(episode);
+        sim_time_ += Clock::now() - t_select;
       }
-      if (stale_tests >= options.plateau_tests && episode >= options.min_episodes) break;
+      if (stale_tests_ >= options_.plateau_tests && episode >= options_.min_episodes) markDone();
     }
-    if (report && options.progress) {
-      options.progress(episode, options.max_episodes, episode_return, best_test,
-                       seconds(Clock::now() - t_start));
+    if (report_ && options_.progress) {
+      options_.progress(episode, options_.max_episodes, episode_return, best_test_,
+                        seconds(Clock::now() - t_start_));
     }
+    if (episode == options_.max_episodes) markDone();
   }
-  // plateau episode: the first test that came within tolerance of the best one
-  for (size_t k = 0; k < result.test_returns.size(); ++k) {
-    if (result.test_returns[k] >= best_test - options.plateau_tolerance * std::abs(best_test)) {
-      result.plateau_episode = result.test_episodes[k];
-      break;
-    }
-  }
-  result.simulation_s = seconds(sim_time);
-  result.update_s = seconds(update_time);
-  result.wall_s = seconds(Clock::now() - t_start);
-  return result;
-}
 
-// Learner k's seed: the given seed for the first (one learner is the plain SAC run),
-// a splitmix64 step away for the others.
-uint64_t learnerSeed(uint64_t seed, int k) {
+  TrainingResult finish() {
+    // plateau episode: the first test that came within tolerance of the best one
+    for (size_t k = 0; k < result_.test_returns.size(); ++k) {
+      if (result_.test_returns[k] >=
+          best_test_ - options_.plateau_tolerance * std::abs(best_test_)) {
+        result_.plateau_episode = result_.test_episodes[k];
+        break;
+      }
+    }
+    result_.simulation_s = seconds(sim_time_);
+    result_.update_s = seconds(update_time_);
+    result_.wall_s = seconds((done_ ? t_done_ : Clock::now()) - t_start_);
+    return std::move(result_);
+  }
+
+ private:
+  void markDone() {
+    if (!done_) t_done_ = Clock::now();
+    done_ = true;
+  }
+
+  static CyclingEnvConfig envConfig(const TrainingOptions& options) {
+    CyclingEnvConfig c;
+    c.muscles = options.muscles;
+    c.beta = options.beta;
+    return c;
+  }
+
+  static SacConfig sacConfig(const TrainingOptions& options, const LearnerSpec& spec,
+                             const CyclingEnv& env) {
+    SacConfig c = options.sac;
+    c.state_dim = env.stateDim();
+    c.action_dim = env.actionDim();
+    c.seed = spec.seed;
+    if (std::isnan(c.target_entropy)) {
+      c.target_entropy = options.target_entropy_per_muscle * env.actionDim();
+    }
+    if (spec.cadence_scaled && c.state_scale.empty()) c.state_scale = env.networkInputScale();
+    return c;
+  }
+
+  // the deterministic policy's mean return over evenly spaced starts
+  double runTest() {
+    float a_right[kMaxMuscles], a_left[kMaxMuscles];
+    double total = 0.0;
+    for (int k = 0; k < options_.test_starts; ++k) {
+      env_.reset((k + 0.5) * 2.0 * std::numbers::pi / options_.test_starts);
+      double ret = 0.0;
+      for (bool over = false; !over;) {
+        agent_.act(env_.rightState().values.data(), a_right, true, agent_rng_);
+        agent_.act(env_.leftState().values.data(), a_left, true, agent_rng_);
+        const EnvStep r = env_.step(a_right, a_left);
+        ret += 0.5 * (r.reward_right + r.reward_left);
+        over = r.episode_over;
+      }
+      total += ret;
+    }
+    return total / options_.test_starts;
+  }
+
+  // the tested policy's pattern, ridden; kept when it rides better than the kept one
+  void selectCandidate(int episode) {
+    ExtractedPattern candidate = extractPattern(model_, env_config_, deterministicPolicy(agent_));
+    PatternScore score;  // an empty or screened-out pattern rides nowhere
+    if (!candidate.pattern.muscles.empty()) {
+      score = scoreCandidate(model_, candidate.pattern, result_.selected_score, options_,
+                             ride_threads_)
+                  .value_or(PatternScore{});
+    }
+    if (result_.agent.empty() || ridesBetter(score, result_.selected_score)) {
+      result_.agent = agent_.serialize();
+      result_.extracted = std::move(candidate);
+      result_.selected_episode = episode;
+      result_.selected_score = std::move(score);
+    }
+  }
+
+  const CyclingModel& model_;
+  const TrainingOptions& options_;
+  const CyclingEnvConfig env_config_;
+  CyclingEnv env_;
+  SacAgent agent_;
+  ReplayBuffer buffer_;
+  std::mt19937_64 env_rng_, agent_rng_;
+  std::uniform_real_distribution<float> uniform01_{0.0f, 1.0f};
+  const int ride_threads_;
+  const bool report_;
+  const Clock::time_point t_start_;
+  TrainingResult result_;
+  double best_test_ = -1e300;
+  int stale_tests_ = 0;
+  bool done_ = false;
+  Clock::time_point t_done_{};
+  Clock::duration sim_time_{}, update_time_{};
+};
+
+// splitmix64 step `k` from `seed` (k = 0: the seed itself)
+uint64_t derivedSeed(uint64_t seed, int k) {
   if (k == 0) return seed;
   uint64_t z = seed + static_cast<uint64_t>(k) * 0x9E3779B97F4A7C15ull;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -212,41 +269,92 @@ uint64_t learnerSeed(uint64_t seed, int k) {
   return z ^ (z >> 31);
 }
 
+// Runs every learner to its end on up to `threads` threads, the calling thread among
+// them. Each turn runs one episode of the free learner with the fewest episodes (ties:
+// the lower index), so the learners advance together; a learner's result depends only
+// on its own state, never on the order of turns.
+void runInTurns(std::vector<std::unique_ptr<LearnerRun>>& runs, int threads) {
+  std::mutex mutex;
+  std::vector<char> busy(runs.size(), 0);
+  std::exception_ptr error;
+  const auto work = [&] {
+    for (;;) {
+      size_t pick = runs.size();
+      {
+        std::lock_guard lock(mutex);
+        if (error) return;
+        for (size_t k = 0; k < runs.size(); ++k) {
+          if (busy[k] || runs[k]->done()) continue;
+          if (pick == runs.size() || runs[k]->episodesRun() < runs[pick]->episodesRun()) pick = k;
+        }
+        if (pick == runs.size()) return;  // the rest are finished or on other threads
+        busy[pick] = 1;
+      }
+      try {
+        runs[pick]->runEpisode();
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+      std::lock_guard lock(mutex);
+      busy[pick] = 0;
+    }
+  };
+  const int workers = std::max(1, std::min(threads, static_cast<int>(runs.size())));
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
 }  // namespace
+
+const char* cadenceInputName(CadenceInput input) {
+  switch (input) {
+    case CadenceInput::rad_s:
+      return "rad-s";
+    case CadenceInput::scaled:
+      return "scaled";
+    case CadenceInput::alternate:
+      break;
+  }
+  return "alternate";
+}
+
+std::optional<CadenceInput> parseCadenceInput(std::string_view name) {
+  for (const CadenceInput c : {CadenceInput::rad_s, CadenceInput::scaled, CadenceInput::alternate}) {
+    if (name == cadenceInputName(c)) return c;
+  }
+  return std::nullopt;
+}
+
+LearnerSpec learnerSpec(const TrainingOptions& options, int k) {
+  switch (options.cadence_input) {
+    case CadenceInput::rad_s:
+      return {derivedSeed(options.seed, k), false};
+    case CadenceInput::scaled:
+      return {derivedSeed(options.seed, k), true};
+    case CadenceInput::alternate:
+      break;
+  }
+  return {derivedSeed(options.seed, k / 2), k % 2 == 0};
+}
 
 TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingOptions& options) {
   if (options.learners < 1) throw std::invalid_argument("TrainingOptions: learners must be >= 1");
   const auto t_start = Clock::now();
   const int n = options.learners;
-  std::vector<TrainingResult> runs(static_cast<size_t>(n));
-  // learners side by side, one thread each; the first on the calling thread so that
-  // progress is reported there. With fewer threads than learners they take turns.
-  const int concurrent = std::max(1, std::min(n, options.threads));
-  const int ride_threads = std::max(1, options.threads / concurrent);
-  const auto run = [&](int k) {
-    runs[static_cast<size_t>(k)] =
-        trainLearner(model, options, learnerSeed(options.seed, k), ride_threads, k == 0);
-  };
-  if (concurrent == 1 || n == 1) {
-    for (int k = 0; k < n; ++k) run(k);
-  } else {
-    std::exception_ptr error;
-    std::thread others([&] {
-      try {
-        runParallel(n - 1, concurrent - 1, [&](int k) { run(k + 1); });
-      } catch (...) {
-        error = std::current_exception();
-      }
-    });
-    try {
-      run(0);
-    } catch (...) {
-      others.join();
-      throw;
-    }
-    others.join();
-    if (error) std::rethrow_exception(error);
+  // learners in turns on the threads; rides within a learner get the threads left over
+  const int ride_threads = std::max(1, options.threads / std::max(1, std::min(n, options.threads)));
+  std::vector<std::unique_ptr<LearnerRun>> learners;
+  for (int k = 0; k < n; ++k) {
+    learners.push_back(std::make_unique<LearnerRun>(model, options, learnerSpec(options, k),
+                                                    ride_threads, k == 0));
   }
+  runInTurns(learners, options.threads);
+  std::vector<TrainingResult> runs;
+  for (auto& l : learners) runs.push_back(l->finish());
   // the learner whose pattern starts from the most angles, then rides fastest; ties go
   // to the earlier learner, so the result does not depend on the thread count
   size_t best = 0;
@@ -258,8 +366,9 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
   result.simulation_s = result.update_s = 0.0;
   for (size_t k = 0; k < runs.size(); ++k) {
     const TrainingResult& r = runs[k];
-    result.learners.push_back({learnerSeed(options.seed, static_cast<int>(k)), r.episodes,
-                               r.selected_episode, r.selected_score, r.wall_s});
+    const LearnerSpec spec = learnerSpec(options, static_cast<int>(k));
+    result.learners.push_back(
+        {spec.seed, spec.cadence_scaled, r.episodes, r.selected_episode, r.selected_score, r.wall_s});
     result.simulation_s += r.simulation_s;
     result.update_s += r.update_s;
     result.cancelled = result.cancelled || r.cancelled;

@@ -4,13 +4,15 @@
 // updates at the end of each episode, a deterministic test every 5 episodes, and a
 // plateau rule to stop. The best tested policy is turned into an ON/OFF pattern
 // (rules, measurements and what limits the result: rl/TRAINING.md).
-// The first learner runs on the calling thread (progress is reported from it), further
-// learners and the selection rides on `threads` (the result does not depend on it).
-// Honours cancellation.
+// Learners take turns episode by episode on `threads` (the calling thread is one of
+// them); progress is reported for the first learner, from whichever thread runs it. The
+// result does not depend on the thread count. Honours cancellation.
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rl/cycling_env.h"
@@ -19,6 +21,11 @@
 #include "sim/evaluate.h"
 
 namespace fes::rl {
+
+enum class CadenceInput { rad_s, scaled, alternate };
+// "rad-s", "scaled", "alternate" (as on the command line and in stored settings)
+const char* cadenceInputName(CadenceInput input);
+std::optional<CadenceInput> parseCadenceInput(std::string_view name);
 
 struct TrainingOptions {
   int muscles = 2;
@@ -46,12 +53,11 @@ struct TrainingOptions {
   // SAC's entropy target per muscle when sac.target_entropy is unset (the usual choice
   // is -1 per action dimension); with red noise, -0.5 keeps exploring longer.
   double target_entropy_per_muscle = -0.5;
-  // true: the networks see the cadence divided by a typical 5 rad/s (CyclingEnv::
-  // networkInputScale) unless sac.state_scale is set. Off by default: it lifts the
-  // robustness study (19 of 20 cases at >= 0.9 of the direct search, against 17) but the
-  // fine-tuning that starts from such an agent loses the sim-to-real study (7 of 10
-  // riders, mean -4.9 %; rl/TRAINING.md).
-  bool normalise_cadence = false;
+  // How the networks see the cadence: in rad/s (it reaches ~10 rad/s beside inputs
+  // within [-1, 1]), divided by a typical 5 rad/s (CyclingEnv::networkInputScale), or
+  // alternately by learner: even learners scaled, odd ones in rad/s, two learners per
+  // seed (learnerSpec). sac.state_scale, when set, overrides it for every learner.
+  CadenceInput cadence_input = CadenceInput::alternate;
   SacConfig sac;  // hyper-parameters; dims and seed are set from the env
   // Which tested policy becomes the pattern: each test whose return is within
   // `candidate_fraction` of the best so far has its thresholded pattern ridden on the
@@ -68,11 +74,14 @@ struct TrainingOptions {
   // hardly depends on the start (measured in rl/TRAINING.md). 0 rides every candidate fully.
   int screen_starts = 2;
   double screen_margin_rpm = 1.0;
-  // Independent SAC learners (seeds derived from `seed`; the first uses `seed` itself),
-  // side by side on `threads`; the one whose pattern starts from the most angles, then
-  // rides fastest, is kept. SAC's outcome depends on its seed (paper: "the success may
-  // depend on the initialisation or happen by chance"); two learners use both cores.
-  int learners = 2;
+  // Independent SAC learners (seeds derived from `seed`, cadence input by
+  // `cadence_input`: learnerSpec); the one whose pattern starts from the most angles,
+  // then rides fastest, is kept. SAC's outcome depends on its seed (paper: "the success
+  // may depend on the initialisation or happen by chance") and, case by case, on the
+  // cadence's input scale: the three learners of the default (scaled, rad/s, scaled with
+  // a second seed) pass all 20 robustness cases, any two of them at most 19
+  // (rl/TRAINING.md). Learners take turns episode by episode on `threads`.
+  int learners = 3;
   int threads = 2;  // learners side by side, and the selection rides within each
   std::function<void(int episode, int max_episodes, double episode_return, double best_test_return,
                      double elapsed_s)>
@@ -98,6 +107,7 @@ struct TrainingResult {
   // whole call) and simulation_s / update_s (summed over the learners)
   struct Learner {
     uint64_t seed = 0;
+    bool cadence_scaled = false;  // the networks saw the cadence / 5 rad/s
     int episodes = 0, selected_episode = 0;
     PatternScore selected_score;
     double wall_s = 0.0;
@@ -106,6 +116,16 @@ struct TrainingResult {
   int kept_learner = 0;
 };
 
+// Learner k of `options`: its seed (the given seed for k = 0; then splitmix64 steps) and
+// whether its networks see the cadence scaled. With CadenceInput::alternate, learners
+// 2j and 2j + 1 share seed index j, the first of the two scaled.
+struct LearnerSpec {
+  uint64_t seed = 0;
+  bool cadence_scaled = false;
+};
+LearnerSpec learnerSpec(const TrainingOptions& options, int k);
+
+// Throws std::invalid_argument when options.learners < 1.
 TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingOptions& options);
 
 }  // namespace fes::rl

@@ -27,7 +27,8 @@ std::vector<RobustnessCase> runRobustnessStudy(const std::vector<Setup>& setups,
       train.seed = c.seed;
       train.beta = options.beta;
       train.max_episodes = options.max_episodes;
-      train.normalise_cadence = options.normalise_cadence;
+      train.learners = options.learners;
+      train.cadence_input = options.cadence_input;
       train.cancel = options.cancel;
       const rl::TrainingResult trained = rl::trainModelBasedPattern(model.value(), train);
       c.learned = trained.extracted.pattern;

@@ -38,7 +38,8 @@ struct RobustnessOptions {
   double beta = rl::TrainingOptions{}.beta;  // the reward's action penalty weight
   int max_episodes = rl::TrainingOptions{}.max_episodes;
   int search_evaluations = 300;
-  bool normalise_cadence = rl::TrainingOptions{}.normalise_cadence;  // rl::TrainingOptions
+  int learners = rl::TrainingOptions{}.learners;                 // rl::TrainingOptions
+  rl::CadenceInput cadence_input = rl::TrainingOptions{}.cadence_input;
   std::function<void(const RobustnessCase&, int done, int total)> progress;
   const std::atomic<bool>* cancel = nullptr;
 };

@@ -116,12 +116,14 @@ TEST(CliTrain, WritesPatternAndTrainingFiles) {
   }
   EXPECT_LE(j["episodes"].get<int>(), 50);
   EXPECT_EQ(j["episode_returns"].size(), j["episodes"].get<size_t>());
-  // two SAC learners; the kept one's curves are the ones above
-  ASSERT_EQ(j["learners"].size(), 2u);
+  // three SAC learners by default; the kept one's curves are the ones above
+  ASSERT_EQ(j["learners"].size(), 3u);
   const int kept = j["kept_learner"].get<int>();
-  ASSERT_TRUE(kept == 0 || kept == 1);
+  ASSERT_TRUE(kept >= 0 && kept < 3);
   EXPECT_EQ(j["learners"][kept]["episodes"], j["episodes"]);
   EXPECT_EQ(j["learners"][0]["seed"], 1);
+  EXPECT_EQ(j["learners"][0]["cadence_input"], "scaled");
+  EXPECT_EQ(j["learners"][1]["cadence_input"], "rad-s");
   std::ifstream p(out / "pattern.json");
   const auto pj = nlohmann::json::parse(p);
   EXPECT_EQ(pj["format"], "fescycle.pattern/1");
@@ -137,6 +139,13 @@ TEST(CliTrain, InvalidArgumentsExitWithTwoAndWriteNothing) {
   EXPECT_EQ(run("train --beta -1 --out " + out.string()).exit_code, 2);
   EXPECT_EQ(run("train --seed x --out " + out.string()).exit_code, 2);
   EXPECT_EQ(run("train").exit_code, 2);  // --out is required
+  for (const char* bad : {"--learners 0", "--learners 9", "--learners 1.5", "--cadence-input x"}) {
+    const CliRun b = run(std::string("train ") + bad + " --out " + out.string());
+    EXPECT_EQ(b.exit_code, 2) << bad;
+    const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
+    EXPECT_NE(b.err.find(option), std::string::npos) << bad << ": " << b.err;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
 }
 
 // The robustness study rejects bad options before any training: exit 2, the option and
@@ -145,7 +154,8 @@ TEST(CliStudy, InvalidRobustnessOptionsExitWithTwoAndWriteNothing) {
   const fs::path out = scratch("study_bad.json");
   fs::remove(out);
   for (const char* bad :
-       {"--beta 11", "--beta -0.5", "--beta x", "--limit 0", "--muscles 4", "--seed x"}) {
+       {"--beta 11", "--beta -0.5", "--beta x", "--limit 0", "--muscles 4", "--seed x",
+        "--learners 0", "--cadence-input radians"}) {
     const CliRun r = run(std::string("study robustness ") + bad + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << bad;
     const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
@@ -165,7 +175,8 @@ TEST(CliStudy, InvalidFineTuningOptionsExitWithTwoAndWriteNothing) {
   for (const char* bad :
        {"--return-steps 0", "--return-steps 201", "--return-steps 2.5", "--cql-weight -1",
         "--cql-weight 101", "--riders 0", "--beta -0.1", "--beta 11", "--beta nan",
-        "--finetune-steps 100.5", "--riders 2.5", "--max-episodes 9", "--finetune-beta -1"}) {
+        "--finetune-steps 100.5", "--riders 2.5", "--max-episodes 9", "--finetune-beta -1",
+        "--learners 9", "--cadence-input none"}) {
     const CliRun r = run(std::string("study sim-to-real ") + bad + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << bad;
     const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));

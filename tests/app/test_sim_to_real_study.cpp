@@ -46,7 +46,8 @@ constexpr double kCyclingRpm = 5.0;
 TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRows) {
   const StudyRun study = runStudy(
       "--riders 3 --first-rider 5 --seed 2 --beta 0.25 --finetune-beta 0.5 --max-episodes 30 "
-      "--finetune-steps 300 --cql-weight 1.5 --return-steps 4 --assisted-start",
+      "--finetune-steps 300 --cql-weight 1.5 --return-steps 4 --assisted-start --learners 2 "
+      "--cadence-input rad-s",
       "study.json");
   ASSERT_FALSE(study.json.is_null());
   const auto& r = study.run;
@@ -59,6 +60,9 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
   EXPECT_EQ(j.at("return_steps"), 4);
   EXPECT_EQ(j.at("assisted_start"), true);
   EXPECT_LE(j.at("model_based_episodes").get<int>(), 30);
+  EXPECT_EQ(j.at("learners"), 2);
+  EXPECT_EQ(j.at("cadence_input"), "rad-s");
+  EXPECT_TRUE(j.at("kept_learner") == 0 || j.at("kept_learner") == 1);
   ASSERT_EQ(j.at("riders").size(), 3u);
 
   int wins = 0;

@@ -25,10 +25,13 @@ fes::rl::TrainingOptions exactly(int episodes) {
   return o;
 }
 
+// (one learner here; that several learners on any number of threads give the same
+// result is the next test)
 TEST(Trainer, SameSeedGivesAByteIdenticalPattern) {
   fes::rl::TrainingOptions o;
   o.seed = 7;
   o.max_episodes = 30;
+  o.learners = 1;
   const auto a = fes::rl::trainModelBasedPattern(model(), o);
   const auto b = fes::rl::trainModelBasedPattern(model(), o);
   EXPECT_EQ(fes::toJson(a.extracted.pattern), fes::toJson(b.extracted.pattern));
@@ -40,8 +43,8 @@ TEST(Trainer, SameSeedGivesAByteIdenticalPattern) {
   EXPECT_NE(a.episode_returns, c.episode_returns);
 }
 
-// Two learners side by side or in turn give the same result; the kept one is the best
-// by (starts, cadence), and the first learner uses the given seed.
+// Three learners taking turns on two threads or on one give the same result; the kept
+// one is the best by (starts, cadence), and the first learner uses the given seed.
 TEST(Trainer, LearnersAreKeptByTheirPatternAndIndependentOfThreads) {
   fes::rl::TrainingOptions o = exactly(25);
   o.seed = 5;
@@ -51,9 +54,22 @@ TEST(Trainer, LearnersAreKeptByTheirPatternAndIndependentOfThreads) {
   const auto serial = fes::rl::trainModelBasedPattern(model(), o);
   EXPECT_EQ(fes::toJson(parallel.extracted.pattern), fes::toJson(serial.extracted.pattern));
   EXPECT_EQ(parallel.agent, serial.agent);
-  ASSERT_EQ(parallel.learners.size(), 2u);
+  EXPECT_EQ(parallel.kept_learner, serial.kept_learner);
+  ASSERT_EQ(parallel.learners.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(parallel.learners[k].selected_score.mean_rpm,
+              serial.learners[k].selected_score.mean_rpm)
+        << k;
+    EXPECT_EQ(parallel.learners[k].episodes, 25) << k;
+  }
+  // the default alternates the cadence input: scaled and rad/s on the given seed, then
+  // scaled on a derived one
   EXPECT_EQ(parallel.learners[0].seed, 5u);
-  EXPECT_NE(parallel.learners[1].seed, 5u);
+  EXPECT_EQ(parallel.learners[1].seed, 5u);
+  EXPECT_NE(parallel.learners[2].seed, 5u);
+  EXPECT_TRUE(parallel.learners[0].cadence_scaled);
+  EXPECT_FALSE(parallel.learners[1].cadence_scaled);
+  EXPECT_TRUE(parallel.learners[2].cadence_scaled);
   const auto& kept = parallel.learners[static_cast<size_t>(parallel.kept_learner)];
   for (const auto& l : parallel.learners) {
     EXPECT_TRUE(kept.selected_score.rides_cycling > l.selected_score.rides_cycling ||
@@ -69,13 +85,14 @@ TEST(Trainer, LearnersAreKeptByTheirPatternAndIndependentOfThreads) {
   EXPECT_THROW(fes::rl::trainModelBasedPattern(model(), o), std::invalid_argument);
 }
 
-// normalise_cadence gives the agent the env's input scale (cadence / 5 rad/s); the
-// default leaves the inputs in their own units.
-TEST(Trainer, NormaliseCadenceScalesOnlyTheCadenceInput) {
+// The cadence input: rad/s leaves the inputs in their own units, scaled gives the agent
+// the env's input scale (cadence / 5 rad/s); alternate pairs learners on one seed.
+TEST(Trainer, CadenceInputScalesOnlyTheCadenceInput) {
   fes::rl::TrainingOptions o = exactly(5);
   o.learners = 1;
+  o.cadence_input = fes::rl::CadenceInput::rad_s;
   const auto plain = fes::rl::trainModelBasedPattern(model(), o);
-  o.normalise_cadence = true;
+  o.cadence_input = fes::rl::CadenceInput::scaled;
   const auto scaled = fes::rl::trainModelBasedPattern(model(), o);
   const auto plain_agent = fes::rl::SacAgent::deserialize(plain.agent);
   const auto scaled_agent = fes::rl::SacAgent::deserialize(scaled.agent);
@@ -83,6 +100,22 @@ TEST(Trainer, NormaliseCadenceScalesOnlyTheCadenceInput) {
   EXPECT_TRUE(plain_agent->config().state_scale.empty());
   EXPECT_EQ(scaled_agent->config().state_scale, (std::vector<double>{1.0, 1.0, 0.2, 1.0, 1.0}));
   EXPECT_NE(plain.episode_returns, scaled.episode_returns);
+
+  o.seed = 9;
+  for (const auto mode : {fes::rl::CadenceInput::rad_s, fes::rl::CadenceInput::scaled}) {
+    o.cadence_input = mode;
+    EXPECT_EQ(fes::rl::learnerSpec(o, 0).seed, 9u);
+    EXPECT_NE(fes::rl::learnerSpec(o, 1).seed, 9u);
+    EXPECT_EQ(fes::rl::learnerSpec(o, 1).cadence_scaled, mode == fes::rl::CadenceInput::scaled);
+  }
+  o.cadence_input = fes::rl::CadenceInput::alternate;
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(fes::rl::learnerSpec(o, k).cadence_scaled, k % 2 == 0) << k;
+    o.cadence_input = fes::rl::CadenceInput::rad_s;
+    const uint64_t paired = fes::rl::learnerSpec(o, k / 2).seed;
+    o.cadence_input = fes::rl::CadenceInput::alternate;
+    EXPECT_EQ(fes::rl::learnerSpec(o, k).seed, paired) << k;
+  }
 }
 
 TEST(Trainer, RecordsEpisodesTestsAndStopsOnItsBudgetOrPlateau) {
