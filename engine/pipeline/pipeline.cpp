@@ -236,7 +236,7 @@ Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOp
   // recorded states themselves, with a(t-1) as the rider got it. A self-fed ride (on the
   // model or at the rider's cadence) lets a policy that leans on a(t-1) stretch its own
   // windows; measured over riders 1-10 (CQL.md): -22.5 % (at cadence), -17.2 % (model),
-  // -14.7 % (states) at CQL weight 0.5
+  // -14.7 % (states) at CQL weight 0.5 (the default then)
   auto extracted =
       rl::fineTunedPatternOnStates(out.finetune.agent, options.muscles, out.transitions);
   if (!extracted) return Error{"pipeline: " + extracted.error()};

@@ -23,10 +23,11 @@
 namespace fes::rl {
 
 struct CqlConfig {
-  // alpha_cql. Measured on session data of simulated riders (CQL.md): 0.5 improved the
-  // pattern, 2 (= the paper's "lse - Q_data + J_Q / 2" under Adam) and 5 (the reference
-  // implementation's) made it worse by clinging to the data's majority action.
-  double weight = 0.5;
+  // alpha_cql. 2 is the paper's "lse - Q_data + J_Q / 2" under Adam. With agents whose
+  // networks see the cadence scaled (the kept learner of the default setup), 0.5 let a
+  // fine-tuned pattern drift into a quadriceps / hamstrings overlap that no longer starts
+  // one simulated rider; 2 keeps it near the data (CQL.md, "CQL weight").
+  double weight = 2.0;
   // N per state from each of: uniform, pi(.|s), pi(.|s'). N = 1, 2, 4 and 10 gave the same
   // fine-tuned patterns (within ~1 deg) at 1.2 / 1.9 / 3.2 / 7.6 ms per update (CQL.md).
   int samples = 1;

@@ -33,10 +33,10 @@ struct OfflineStepStats {
 };
 
 struct OfflineFineTuneOptions {
-  // cql.seed is replaced by `seed`. Weight 0.5: with 10-step returns it gave +5.1 % mean
-  // over riders 1-10, against +4.0 % at 1 and +3.7 % at 1.5 (with one-step targets 2 was
-  // best, -3.6 %): CQL.md, "Sim-to-real study"
-  CqlConfig cql{.weight = 0.5};
+  // cql.seed is replaced by `seed`. Weight 2, the paper's (CqlConfig::weight; CQL.md,
+  // "CQL weight": with the default learners 0.5 loses a rider the fine-tuned pattern no
+  // longer starts, 2 gives 8 of 10 wins, +6.3 %).
+  CqlConfig cql{.weight = 2.0};
   // A fixed budget (no early stop): 3,000 steps of batch 256 visit each of 4,000
   // transitions ~190 times. Measured on simulated riders, the pattern improved only from
   // ~3,000 steps on, and with the default N = 1 this takes ~3.6 s here (CQL.md).
