@@ -134,14 +134,15 @@ int runTrainCommand(const QStringList& arguments) {
   t["kept_learner"] = result.kept_learner;
   t["learners"] = nlohmann::ordered_json::array();
   for (const auto& l : result.learners) {
-    t["learners"].push_back({{"seed", l.seed},
-                             {"cadence_input", rl::cadenceInputName(l.cadence_scaled ? rl::CadenceInput::scaled
-                                                                                  : rl::CadenceInput::rad_s)},
-                             {"episodes", l.episodes},
-                             {"selected_episode", l.selected_episode},
-                             {"mean_rpm", l.selected_score.mean_rpm},
-                             {"rides_cycling", l.selected_score.rides_cycling},
-                             {"wall_s", l.wall_s}});
+    t["learners"].push_back(
+        {{"seed", l.seed},
+         {"cadence_input", rl::cadenceInputName(l.cadence_scaled ? rl::CadenceInput::scaled
+                                                                 : rl::CadenceInput::rad_s)},
+         {"episodes", l.episodes},
+         {"selected_episode", l.selected_episode},
+         {"mean_rpm", l.selected_score.mean_rpm},
+         {"rides_cycling", l.selected_score.rides_cycling},
+         {"wall_s", l.wall_s}});
   }
   t["policy_curve"] = curveJson(result.extracted.curve, muscles);
   t["evaluation"] = {

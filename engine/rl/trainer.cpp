@@ -35,8 +35,8 @@ bool ridesBetter(const PatternScore& candidate, const PatternScore& incumbent) {
 // only when the kept one starts from every angle). A candidate that passes is ridden
 // only from the starts the screening did not ride.
 std::optional<PatternScore> scoreCandidate(const CyclingModel& model, const Pattern& pattern,
-                                           const PatternScore& kept,
-                                           const TrainingOptions& options, int ride_threads) {
+                                           const PatternScore& kept, const TrainingOptions& options,
+                                           int ride_threads) {
   const EvaluationProtocol& full = options.selection;
   if (options.screen_starts <= 0 || options.screen_starts >= full.start_angles ||
       full.start_angles % options.screen_starts != 0 || kept.rides_cycling < full.start_angles) {
@@ -229,9 +229,9 @@ class LearnerRun {
     ExtractedPattern candidate = extractPattern(model_, env_config_, deterministicPolicy(agent_));
     PatternScore score;  // an empty or screened-out pattern rides nowhere
     if (!candidate.pattern.muscles.empty()) {
-      score = scoreCandidate(model_, candidate.pattern, result_.selected_score, options_,
-                             ride_threads_)
-                  .value_or(PatternScore{});
+      score =
+          scoreCandidate(model_, candidate.pattern, result_.selected_score, options_, ride_threads_)
+              .value_or(PatternScore{});
     }
     if (result_.agent.empty() || ridesBetter(score, result_.selected_score)) {
       result_.agent = agent_.serialize();
@@ -323,7 +323,8 @@ const char* cadenceInputName(CadenceInput input) {
 }
 
 std::optional<CadenceInput> parseCadenceInput(std::string_view name) {
-  for (const CadenceInput c : {CadenceInput::rad_s, CadenceInput::scaled, CadenceInput::alternate}) {
+  for (const CadenceInput c :
+       {CadenceInput::rad_s, CadenceInput::scaled, CadenceInput::alternate}) {
     if (name == cadenceInputName(c)) return c;
   }
   return std::nullopt;
@@ -367,8 +368,8 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
   for (size_t k = 0; k < runs.size(); ++k) {
     const TrainingResult& r = runs[k];
     const LearnerSpec spec = learnerSpec(options, static_cast<int>(k));
-    result.learners.push_back(
-        {spec.seed, spec.cadence_scaled, r.episodes, r.selected_episode, r.selected_score, r.wall_s});
+    result.learners.push_back({spec.seed, spec.cadence_scaled, r.episodes, r.selected_episode,
+                               r.selected_score, r.wall_s});
     result.simulation_s += r.simulation_s;
     result.update_s += r.update_s;
     result.cancelled = result.cancelled || r.cancelled;

@@ -60,7 +60,8 @@ PatternScore completeEvaluation(const CyclingModel& model, const Pattern& patter
   PatternScore score;
   score.rides = n;
   score.per_start.resize(static_cast<size_t>(n));
-  for (int j = 0; j < m; ++j) score.per_start[static_cast<size_t>(j * stride)] = subset.per_start[j];
+  for (int j = 0; j < m; ++j)
+    score.per_start[static_cast<size_t>(j * stride)] = subset.per_start[j];
   runParallel(static_cast<int>(missing.size()), threads, [&](int i) {
     const int k = missing[static_cast<size_t>(i)];
     score.per_start[static_cast<size_t>(k)] = rideFrom(model, pattern, protocol, k);

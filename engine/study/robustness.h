@@ -38,7 +38,7 @@ struct RobustnessOptions {
   double beta = rl::TrainingOptions{}.beta;  // the reward's action penalty weight
   int max_episodes = rl::TrainingOptions{}.max_episodes;
   int search_evaluations = 300;
-  int learners = rl::TrainingOptions{}.learners;                 // rl::TrainingOptions
+  int learners = rl::TrainingOptions{}.learners;  // rl::TrainingOptions
   rl::CadenceInput cadence_input = rl::TrainingOptions{}.cadence_input;
   std::function<void(const RobustnessCase&, int done, int total)> progress;
   const std::atomic<bool>* cancel = nullptr;

@@ -153,9 +153,8 @@ TEST(CliTrain, InvalidArgumentsExitWithTwoAndWriteNothing) {
 TEST(CliStudy, InvalidRobustnessOptionsExitWithTwoAndWriteNothing) {
   const fs::path out = scratch("study_bad.json");
   fs::remove(out);
-  for (const char* bad :
-       {"--beta 11", "--beta -0.5", "--beta x", "--limit 0", "--muscles 4", "--seed x",
-        "--learners 0", "--cadence-input radians"}) {
+  for (const char* bad : {"--beta 11", "--beta -0.5", "--beta x", "--limit 0", "--muscles 4",
+                          "--seed x", "--learners 0", "--cadence-input radians"}) {
     const CliRun r = run(std::string("study robustness ") + bad + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << bad;
     const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));
