@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -128,12 +127,10 @@ TEST(DirectSearch, CancellationReturnsPromptlyWithTheBestSoFar) {
   std::atomic<bool> cancel{true};
   auto options = smallBudget(2, 300, 2);
   options.cancel = &cancel;
-  const auto t0 = std::chrono::steady_clock::now();
+  // promptness in work, not wall time (a shared CI core can take any time): no search
+  // evaluation before the call's cancellation, at most one chunk after it during the call
   const auto before = fes::directSearchPattern(model, options);
-  const double before_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(before.evaluations, 0);
-  EXPECT_LT(before_s, 2.0);  // one final-protocol score (~0.2 s) and nothing else
+  EXPECT_EQ(before.evaluations, 0);  // one final-protocol score and nothing else
   EXPECT_EQ(fes::validatePattern(before.pattern, "cancelled"), "");
   EXPECT_EQ(before.score.rides, 8);
 
@@ -149,7 +146,6 @@ TEST(DirectSearch, CancellationReturnsPromptlyWithTheBestSoFar) {
               during.score.mean_rpm);
   EXPECT_GE(during.evaluations, 16);
   EXPECT_LE(during.evaluations, 24);  // stops within the next chunk of 8
-  EXPECT_LT(during.wall_s, 5.0);
   EXPECT_EQ(fes::validatePattern(during.pattern, "cancelled"), "");
   EXPECT_EQ(during.pattern.muscles.size(), 2u);
 
