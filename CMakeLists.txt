@@ -42,6 +42,7 @@ enable_testing()
 
 add_subdirectory(engine)
 add_subdirectory(devices)
+add_subdirectory(ui)
 add_subdirectory(app)
 if(FES_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -30,6 +30,7 @@ foreach(test_source IN LISTS FES_DEVICES_TESTS)
 endforeach()
 
 add_subdirectory(app)
+add_subdirectory(ui)
 if(FES_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()

@@ -1,0 +1,15 @@
+# One QtTest executable per UI unit: tests/ui/test_<unit>.cpp, run offscreen
+# (QT_QPA_PLATFORM=offscreen), driving the real widgets.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+file(GLOB FES_UI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(test_source IN LISTS FES_UI_TESTS)
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  set_target_properties(${test_name} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${test_name} PRIVATE fescycle_ui Qt6::Test fes_warnings)
+  target_compile_definitions(${test_name} PRIVATE
+    FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+  add_test(NAME ${test_name} COMMAND ${test_name})
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endforeach()
