@@ -30,12 +30,6 @@ std::string dialName(const DialPattern& p, size_t k) {
   return p.label.empty() ? "dial " + std::to_string(k + 1) : "'" + p.label + "'";
 }
 
-// A window worth drawing: finite edges that differ after wrapping.
-bool drawable(const StimulationWindow& w) {
-  return std::isfinite(w.on_deg) && std::isfinite(w.off_deg) &&
-         wrapDegrees(w.on_deg) != wrapDegrees(w.off_deg);
-}
-
 // for notes about bad input: the value as given, never "nan"
 std::string describe(double value) {
   if (std::isnan(value)) return "not a number";
@@ -62,16 +56,9 @@ double cellHeight(size_t info_rows) {
 
 }  // namespace
 
-Point dialPoint(Point centre, double radius, double angle_deg) {
-  const double a = angle_deg * std::numbers::pi / 180.0;
-  // 0° at the top and clockwise on screen, where y grows downwards
-  return {centre.x + radius * std::sin(a), centre.y - radius * std::cos(a)};
-}
-
 PathData annularSector(Point centre, double inner_radius, double outer_radius, double from_deg,
                        double to_deg) {
-  double span = wrapDegrees(to_deg - from_deg);
-  if (span == 0.0) span = 360.0;
+  const double span = sweepDegrees(from_deg, to_deg);
   const bool large = span > 180.0;
   PathData d;
   if (span >= 360.0) {
@@ -108,7 +95,7 @@ DialLayout layoutDials(const std::vector<DialPattern>& patterns, const DialOptio
   for (size_t k = 0; k < patterns.size(); ++k) {
     const DialPattern& p = patterns[k];
     for (const StimulationWindow& w : p.pattern.muscles) {
-      if (drawable(w)) {
+      if (drawableWindow(w)) {
         shown[static_cast<size_t>(w.muscle)] = true;
       } else {
         layout.notes.push_back("note: " + dialName(p, k) + ": " + muscleName(w.muscle) +
@@ -136,33 +123,8 @@ DialLayout layoutDials(const std::vector<DialPattern>& patterns, const DialOptio
       }
     }
   }
-  std::vector<DialRing> rings;
-  for (size_t m = 0; m < kMuscleGroupCount; ++m) {
-    if (shown[m]) rings.push_back({static_cast<MuscleGroup>(m)});
-  }
-  if (!rings.empty()) {
-    // each ring from outside in: band, right leg, left leg, gap (relative widths)
-    const double ring_width = (kRadius - kHubRadius) / static_cast<double>(rings.size());
-    for (size_t i = 0; i < rings.size(); ++i) {
-      DialRing& r = rings[i];
-      const double w_band = band[static_cast<size_t>(r.muscle)] ? 0.75 : 0.0;
-      const double w_right = 1.0, w_left = options.show_left ? 0.6 : 0.0, w_gap = 0.2;
-      const double unit = ring_width / (w_band + w_right + w_left + w_gap);
-      double outer = kRadius - ring_width * static_cast<double>(i);
-      if (w_band > 0.0) {
-        r.band_outer = outer;
-        r.band_inner = outer - w_band * unit;
-        outer = r.band_inner;
-      }
-      r.right_outer = outer;
-      r.right_inner = outer - w_right * unit;
-      outer = r.right_inner;
-      if (w_left > 0.0) {
-        r.left_outer = outer;
-        r.left_inner = outer - w_left * unit;
-      }
-    }
-  }
+  const std::vector<DialRing> rings =
+      layoutRings(kRadius, kHubRadius, shown, band, options.show_left);
   const auto max_columns = static_cast<size_t>(std::max(1, options.columns));
   const size_t columns = std::clamp<size_t>(patterns.size(), 1, max_columns);
   const size_t rows = patterns.empty() ? 1 : (patterns.size() + columns - 1) / columns;
@@ -285,7 +247,7 @@ void drawDial(SvgDocument& doc, const DialPattern& p, const DialFrame& f, size_t
       drawBand(doc, f, r, p.policy_curve[m], id + "-policy");
     }
     const StimulationWindow* w = p.pattern.window(r.muscle);
-    if (w == nullptr || !drawable(*w)) continue;
+    if (w == nullptr || !drawableWindow(*w)) continue;
     const double on = wrapDegrees(w->on_deg), off = wrapDegrees(w->off_deg);
     doc.path(annularSector(f.centre, r.right_inner, r.right_outer, on, off),
              {{"id", id + "-right"}, {"fill", muscleColour(r.muscle)}});
@@ -309,7 +271,7 @@ void drawDial(SvgDocument& doc, const DialPattern& p, const DialFrame& f, size_t
     doc.rect(info_x, y - 11.0, 12.0, 12.0, muscleColour(r.muscle));
     std::string line = muscleName(r.muscle) + ": ";
     const StimulationWindow* w = p.pattern.window(r.muscle);
-    if (w == nullptr || !drawable(*w)) {
+    if (w == nullptr || !drawableWindow(*w)) {
       line += "not stimulated";
     } else {
       line += degrees(wrapDegrees(w->on_deg)) + " \u2192 " + degrees(wrapDegrees(w->off_deg));

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pattern/pattern.h"
+#include "plot/dial_geometry.h"
 #include "plot/svg_document.h"
 
 namespace fes::plot {
@@ -30,19 +31,7 @@ struct DialOptions {
   int columns = 3;         // dials per row
 };
 
-// One muscle ring, radii in SVG units; a zero-width part is not drawn.
-struct DialRing {
-  MuscleGroup muscle = MuscleGroup::quadriceps;
-  double band_inner = 0.0, band_outer = 0.0;    // policy intensity band
-  double right_inner = 0.0, right_outer = 0.0;  // right leg ON arc
-  double left_inner = 0.0, left_outer = 0.0;    // left leg ON arc
-};
-
-struct DialFrame {
-  Point centre;
-  double radius = 0.0;          // outer edge of the outermost ring
-  std::vector<DialRing> rings;  // outermost first, in MuscleGroup order
-};
+// DialRing, DialFrame and the angle <-> point functions: plot/dial_geometry.h.
 
 struct DialLayout {
   double width = 0.0, height = 0.0;
@@ -51,8 +40,6 @@ struct DialLayout {
   std::vector<std::string> notes;
 };
 
-// The point at `angle_deg` of crank angle on a circle: 0° at the top, clockwise.
-Point dialPoint(Point centre, double radius, double angle_deg);
 // Filled ring sector from `from_deg` clockwise to `to_deg` (wraps past 0°):
 // M outer(from) A outer(to) L inner(to) A inner(from) Z.
 PathData annularSector(Point centre, double inner_radius, double outer_radius, double from_deg,
