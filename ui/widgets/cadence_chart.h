@@ -30,6 +30,8 @@ class CadenceChart : public QWidget {
   // Traces take the report's series colours (plot::seriesColour), dashed from the 8th.
   // A point past the time range widens the x axis; an invalid trace index or a
   // non-finite value is ignored.
+  // Points reach the chart in batches (SeriesBuffer, every 40 ms); flush() draws them now.
+  void flush();
   [[nodiscard]] QChart* chart() const;
   [[nodiscard]] QValueAxis* timeAxis() const;
   [[nodiscard]] QValueAxis* cadenceAxis() const;
@@ -40,6 +42,7 @@ class CadenceChart : public QWidget {
  private:
   QChartView* view_ = nullptr;
   std::vector<QLineSeries*> traces_;
+  SeriesBuffer buffer_;
   QValueAxis* x_ = nullptr;
   QValueAxis* y_ = nullptr;
   double time_range_s_ = 30.0;

@@ -27,6 +27,8 @@ class LearningCurveChart : public QWidget {
   // --- additions to the first contract ---------------------------------------------
   // The best test return so far (the stop rule watches it), if any test arrived.
   [[nodiscard]] std::optional<double> bestTestReturn() const;
+  // Points reach the chart in batches (SeriesBuffer, every 40 ms); flush() draws them now.
+  void flush();
   [[nodiscard]] QChart* chart() const;
   [[nodiscard]] QValueAxis* episodeAxis() const;
   [[nodiscard]] QValueAxis* returnAxis() const;
@@ -47,6 +49,8 @@ class LearningCurveChart : public QWidget {
   GrowingRange y_range_{0.0, 1.0};
   bool y_empty_ = true;
   std::optional<double> best_test_;
+  int episode_count_ = 0, test_count_ = 0;
+  SeriesBuffer buffer_;
 };
 
 }  // namespace fes::ui
