@@ -53,6 +53,13 @@ struct PipelineRunRecord {
   std::optional<std::int64_t> seed;
   std::optional<RowId> setup_id;
   std::string settings_json = "{}";
+  std::optional<RowId> rider_id;  // schema 2: who rides it
+};
+
+struct StoredPipelineRun {
+  RowId id = 0;
+  std::string created_at;
+  PipelineRunRecord record;
 };
 
 struct PatternRecord {
@@ -76,6 +83,8 @@ struct TrainingRunRecord {
   std::string summary_json = "{}";
   std::vector<std::uint8_t> agent;  // serialised networks (rl/nn_serialize.h); may be empty
   double wall_s = 0.0;              // wall-clock duration of the run
+  // schema 2: what continuing the training needs beyond `agent` (CQL: the whole CQL agent)
+  std::vector<std::uint8_t> continuation;
 };
 
 // What a Recording does not say about its session.
@@ -122,6 +131,52 @@ struct StoredEvaluation {
   RowId id = 0;
   std::string created_at;
   EvaluationRecord record;
+};
+
+// --- schema 2: the rider project (engine/project/) ---
+
+// The project file's one identity row: whose project it is.
+struct StoredProjectInfo {
+  RowId id = 0;
+  std::string created_at;
+  std::string rider_name;
+};
+
+// A stage of a pipeline run that completed (and committed its outputs with this row).
+struct StageCompletionRecord {
+  RowId pipeline_run_id = 0;
+  std::string stage;        // "measure", "model", "training", "session", "finetuning", ...
+  int session_ordinal = 0;  // 1.. for "session", else 0
+  double wall_s = 0.0;      // wall-clock duration of the stage
+  std::string summary;      // one line, as the stage reported it
+  // the main row it produced: model -> models, training and finetuning -> training_runs,
+  // session -> sessions; evaluation and measure: none
+  std::optional<RowId> output_id;
+};
+
+// What a rig said about itself after a session (SessionRig::describe and saveState).
+struct RigSnapshot {
+  std::string rig;                   // describe()
+  std::optional<std::string> state;  // saveState(); nothing for a rig without one
+};
+
+struct StoredStageCompletion {
+  RowId id = 0;
+  std::string created_at;
+  StageCompletionRecord record;
+};
+
+// A free-text note (the user's, the therapist's), optionally about a pattern or a run.
+struct NoteRecord {
+  std::string author;
+  std::string text;
+  std::optional<RowId> pattern_id, pipeline_run_id;
+};
+
+struct StoredNote {
+  RowId id = 0;
+  std::string created_at;
+  NoteRecord record;
 };
 
 }  // namespace fes::store

@@ -154,6 +154,55 @@ CREATE INDEX evaluations_session_id ON evaluations(session_id);
 PRAGMA application_id = 1178948419;
 )sql";
 
+// Version 2: the rider project (engine/project/). A project's identity row; which stages
+// of a run completed (one row per stage, session ordinal and run, written in the stage's
+// own transaction, so nextStage() reads where to resume); the rig's state after each
+// session (a resumed run rides on as if never stopped); notes; and on pipeline_runs the
+// rider of the run, on training_runs what continuing a training needs.
+constexpr std::string_view kVersion2 = R"sql(
+CREATE TABLE projects (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  rider_name TEXT NOT NULL
+);
+
+ALTER TABLE pipeline_runs ADD COLUMN rider_id INTEGER REFERENCES riders(id);
+CREATE INDEX pipeline_runs_rider_id ON pipeline_runs(rider_id);
+
+ALTER TABLE training_runs ADD COLUMN continuation BLOB;
+
+CREATE TABLE stage_completions (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  pipeline_run_id INTEGER NOT NULL REFERENCES pipeline_runs(id),
+  stage TEXT NOT NULL CHECK (stage IN
+    ('measure', 'model', 'training', 'session', 'finetuning', 'evaluation')),
+  session_ordinal INTEGER NOT NULL DEFAULT 0 CHECK (session_ordinal >= 0),
+  wall_s REAL NOT NULL CHECK (wall_s >= 0),
+  summary TEXT NOT NULL DEFAULT '',
+  output_id INTEGER,
+  UNIQUE (pipeline_run_id, stage, session_ordinal)
+);
+
+CREATE TABLE rig_snapshots (
+  session_id INTEGER PRIMARY KEY REFERENCES sessions(id) ON DELETE CASCADE,
+  )sql" FES_CREATED_AT R"sql(,
+  rig TEXT NOT NULL DEFAULT '',
+  state TEXT
+);
+
+CREATE TABLE notes (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  author TEXT NOT NULL DEFAULT '',
+  text TEXT NOT NULL,
+  pattern_id INTEGER REFERENCES patterns(id),
+  pipeline_run_id INTEGER REFERENCES pipeline_runs(id)
+);
+CREATE INDEX notes_pattern_id ON notes(pattern_id);
+CREATE INDEX notes_pipeline_run_id ON notes(pipeline_run_id);
+)sql";
+
 #undef FES_CREATED_AT
 
 }  // namespace
@@ -164,15 +213,20 @@ const std::vector<Migration>& migrations() {
        "initial schema: setups, models, riders, pipeline runs, patterns, training runs, "
        "sessions with samples and transitions, evaluations",
        kVersion1},
+      {2,
+       "rider project: projects, stage completions, rig snapshots, notes; the rider of a "
+       "pipeline run; training continuation",
+       kVersion2},
   };
   return all;
 }
 
 const std::vector<std::string_view>& tableNames() {
   static const std::vector<std::string_view> names = {
-      "setups",      "models",        "riders",           "pipeline_runs",
-      "patterns",    "training_runs", "sessions",         "session_samples",
-      "transitions", "evaluations",   "schema_migrations"};
+      "setups",        "models",        "riders",           "pipeline_runs",
+      "patterns",      "training_runs", "sessions",         "session_samples",
+      "transitions",   "evaluations",   "projects",         "stage_completions",
+      "rig_snapshots", "notes",         "schema_migrations"};
   return names;
 }
 

@@ -97,16 +97,24 @@ const void* Statement::columnBlob(int column) const {
 int Statement::columnBytes(int column) const { return sqlite3_column_bytes(statement_, column); }
 
 Transaction::Transaction(sqlite3* db) : db_(db) {
-  begin_error_ = execute(db, "BEGIN IMMEDIATE");
+  // inside an open transaction (a caller's Store::Transaction): a savepoint, so this
+  // write still rolls back alone on failure and commits with the outer transaction
+  nested_ = !sqlite3_get_autocommit(db);
+  begin_error_ = execute(db, nested_ ? "SAVEPOINT fes_nested" : "BEGIN IMMEDIATE");
   open_ = begin_error_.empty();
 }
 
 Transaction::~Transaction() {
-  if (open_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  if (!open_) return;
+  if (nested_) {
+    sqlite3_exec(db_, "ROLLBACK TO fes_nested; RELEASE fes_nested", nullptr, nullptr, nullptr);
+  } else {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
 }
 
 std::string Transaction::commit() {
-  std::string error = execute(db_, "COMMIT");
+  std::string error = execute(db_, nested_ ? "RELEASE fes_nested" : "COMMIT");
   if (error.empty()) {
     open_ = false;
   } else if (sqlite3_get_autocommit(db_)) {

@@ -67,7 +67,9 @@ class Statement {
 
 // BEGIN IMMEDIATE on construction (takes the write lock up front, so a busy database
 // waits in busy_timeout instead of failing half-way); ROLLBACK on destruction unless
-// commit() succeeded.
+// commit() succeeded. Inside an already open transaction (Store::Transaction) it is a
+// SAVEPOINT instead: commit() releases it into the outer transaction, destruction rolls
+// back to it, so a failed multi-row write still leaves nothing of itself.
 class Transaction {
  public:
   explicit Transaction(sqlite3* db);
@@ -83,6 +85,7 @@ class Transaction {
  private:
   sqlite3* db_;
   bool open_ = false;
+  bool nested_ = false;
   std::string begin_error_;
 };
 

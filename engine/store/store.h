@@ -4,10 +4,11 @@
 // evaluations. Schema and versioning rule: engine/store/SCHEMA.md.
 //
 // Every write is one transaction: a multi-row write (a session with its samples, a batch
-// of transitions) is stored completely or not at all. Errors are values naming the file,
-// the operation and SQLite's message. A Store is one connection: use it from one thread
-// at a time; other threads and processes open their own (WAL lets readers run alongside
-// the writer, busy_timeout makes writers wait for each other).
+// of transitions) is stored completely or not at all. A Store::Transaction groups several
+// writes into one (a stage's outputs): they are stored together or not at all. Errors are values
+// naming the file, the operation and SQLite's message. A Store is one connection: use it from one
+// thread at a time; other threads and processes open their own (WAL lets readers run alongside the
+// writer, busy_timeout makes writers wait for each other).
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -52,6 +53,8 @@ class Store {
   [[nodiscard]] Result<RowId> insertModel(const ModelRecord& model);
   [[nodiscard]] Result<RowId> insertRider(const RiderRecord& rider);
   [[nodiscard]] Result<RowId> insertPipelineRun(const PipelineRunRecord& run);
+  [[nodiscard]] Result<StoredPipelineRun> loadPipelineRun(RowId id) const;
+  [[nodiscard]] Result<std::vector<RowId>> pipelineRunIds() const;  // in id order
 
   // The pattern must pass validatePattern; stored as its "fescycle.pattern/1" JSON.
   [[nodiscard]] Result<RowId> insertPattern(const PatternRecord& pattern);
@@ -59,6 +62,9 @@ class Store {
 
   [[nodiscard]] Result<RowId> insertTrainingRun(const TrainingRunRecord& run);
   [[nodiscard]] Result<TrainingRunRecord> loadTrainingRun(RowId id) const;
+  // ids of one pipeline run's training runs of this kind, in id order
+  [[nodiscard]] Result<std::vector<RowId>> trainingRunIds(RowId pipeline_run_id,
+                                                          TrainingKind kind) const;
 
   // The session row and all of recording.samples (index = position), in one transaction.
   // recording.pattern is not stored again: record.pattern_id names it.
@@ -87,6 +93,43 @@ class Store {
   // one pipeline run's evaluations (or all), in id order
   [[nodiscard]] Result<std::vector<StoredEvaluation>> evaluations(
       std::optional<RowId> pipeline_run_id = std::nullopt) const;
+
+  // --- schema 2: the rider project (store_project.cpp) ---
+  // The identity row; nothing when the file has none (a database written before schema 2
+  // or by the store alone).
+  [[nodiscard]] Result<RowId> insertProjectInfo(const std::string& rider_name);
+  [[nodiscard]] Result<std::optional<StoredProjectInfo>> projectInfo() const;
+  // One per stage, session ordinal and run: a second completion of the same is refused.
+  [[nodiscard]] Result<RowId> insertStageCompletion(const StageCompletionRecord& completion);
+  [[nodiscard]] Result<std::vector<StoredStageCompletion>> stageCompletions(
+      RowId pipeline_run_id) const;  // in id order
+  // The newest created_at of any run, stage completion or note; empty when none.
+  [[nodiscard]] Result<std::string> lastActivityAt() const;
+  // The rig after a session (SessionRig::describe, saveState), to resume from.
+  [[nodiscard]] Result<bool> insertRigSnapshot(RowId session_id, const RigSnapshot& snapshot);
+  [[nodiscard]] Result<std::optional<RigSnapshot>> rigSnapshot(RowId session_id) const;
+  [[nodiscard]] Result<RowId> insertNote(const NoteRecord& note);
+  [[nodiscard]] Result<std::vector<StoredNote>> notes() const;  // in id order
+
+  // Several writes as one transaction (BEGIN IMMEDIATE): commit() stores all of them;
+  // destroying it uncommitted rolls every one of them back. One at a time per Store; the
+  // typed writes inside it keep their own all-or-nothing as savepoints.
+  class Transaction {
+   public:
+    Transaction(Transaction&& other) noexcept;
+    Transaction& operator=(Transaction&&) = delete;
+    Transaction(const Transaction&) = delete;
+    ~Transaction();
+    [[nodiscard]] Result<bool> commit();
+
+   private:
+    friend class Store;
+    Transaction(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+    sqlite3* db_ = nullptr;  // null once committed, rolled back or moved from
+    std::string path_;
+  };
+  // Errors: a transaction already open on this connection, or SQLite's (busy, I/O).
+  [[nodiscard]] Result<Transaction> beginTransaction();
 
  private:
   struct Close {

@@ -62,8 +62,8 @@ Result<StoredPattern> Store::loadPattern(RowId id) const {
 Result<TrainingRunRecord> Store::loadTrainingRun(RowId id) const {
   Statement select(db_.get(),
                    "SELECT kind, pipeline_run_id, setup_id, model_id, from_pattern_id, "
-                   "produced_pattern_id, settings_json, summary_json, agent, wall_s "
-                   "FROM training_runs WHERE id = ?1");
+                   "produced_pattern_id, settings_json, summary_json, agent, wall_s, "
+                   "continuation FROM training_runs WHERE id = ?1");
   if (!select.prepared()) return failure("load training run");
   select.bind(1, id);
   const int rc = select.step();
@@ -86,6 +86,10 @@ Result<TrainingRunRecord> Store::loadTrainingRun(RowId id) const {
   const auto* agent = static_cast<const std::uint8_t*>(select.columnBlob(8));
   if (agent != nullptr) run.agent.assign(agent, agent + select.columnBytes(8));
   run.wall_s = select.columnDouble(9);
+  const auto* continuation = static_cast<const std::uint8_t*>(select.columnBlob(10));
+  if (continuation != nullptr) {
+    run.continuation.assign(continuation, continuation + select.columnBytes(10));
+  }
   return run;
 }
 

@@ -12,7 +12,6 @@
 namespace fes::store {
 
 using detail::Statement;
-using detail::Transaction;
 
 namespace {
 
@@ -22,13 +21,14 @@ constexpr const char* kInsertModel =
 constexpr const char* kInsertRider =
     "INSERT INTO riders (name, virtual_seed, spec) VALUES (?1, ?2, ?3)";
 constexpr const char* kInsertPipelineRun =
-    "INSERT INTO pipeline_runs (label, seed, setup_id, settings_json) VALUES (?1, ?2, ?3, ?4)";
+    "INSERT INTO pipeline_runs (label, seed, setup_id, settings_json, rider_id) "
+    "VALUES (?1, ?2, ?3, ?4, ?5)";
 constexpr const char* kInsertPattern =
     "INSERT INTO patterns (name, origin, parent_pattern_id, pattern_json) VALUES (?1, ?2, ?3, ?4)";
 constexpr const char* kInsertTrainingRun =
     "INSERT INTO training_runs (kind, pipeline_run_id, setup_id, model_id, from_pattern_id, "
-    "produced_pattern_id, settings_json, summary_json, agent, wall_s) "
-    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)";
+    "produced_pattern_id, settings_json, summary_json, agent, wall_s, continuation) "
+    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)";
 constexpr const char* kInsertSession =
     "INSERT INTO sessions (pipeline_run_id, ordinal, label, pattern_id, rider_id, kind, "
     "planned_s, start_crank_deg, sample_period_s, assisted, mean_rpm, sd_rpm, "
@@ -96,6 +96,7 @@ Result<RowId> Store::insertPipelineRun(const PipelineRunRecord& run) {
   insert.bind(2, run.seed);
   insert.bind(3, run.setup_id);
   insert.bind(4, run.settings_json);
+  insert.bind(5, run.rider_id);
   if (insert.step() != SQLITE_DONE) return failure("insert pipeline run \"" + run.label + "\"");
   return sqlite3_last_insert_rowid(db_.get());
 }
@@ -133,8 +134,18 @@ Result<RowId> Store::insertTrainingRun(const TrainingRunRecord& run) {
     return Error{path_ + ": insert training run: agent of " + std::to_string(run.agent.size()) +
                  " bytes exceeds SQLite's length limit"};
   }
+  const auto limit = static_cast<std::size_t>(sqlite3_limit(db_.get(), SQLITE_LIMIT_LENGTH, -1));
+  if (run.continuation.size() > limit) {
+    return Error{path_ + ": insert training run: continuation of " +
+                 std::to_string(run.continuation.size()) + " bytes exceeds SQLite's length limit"};
+  }
   insert.bindBlob(9, run.agent.data(), static_cast<int>(run.agent.size()));
   insert.bind(10, run.wall_s);
+  if (run.continuation.empty()) {
+    insert.bindNull(11);
+  } else {
+    insert.bindBlob(11, run.continuation.data(), static_cast<int>(run.continuation.size()));
+  }
   if (insert.step() != SQLITE_DONE) {
     return failure(std::string("insert ") + toString(run.kind) + " training run (pipeline run " +
                    idOrNone(run.pipeline_run_id) + ", setup " + idOrNone(run.setup_id) +
@@ -153,7 +164,7 @@ Result<RowId> Store::insertSession(const SessionRecord& record,
       ", rider " + std::to_string(record.rider_id) + ", pipeline run " +
       (record.pipeline_run_id ? std::to_string(*record.pipeline_run_id) : std::string("none")) +
       ")";
-  Transaction transaction(db_.get());
+  detail::Transaction transaction(db_.get());
   if (!transaction.beginError().empty()) {
     return Error{path_ + ": " + what + ": " + transaction.beginError()};
   }
@@ -220,7 +231,7 @@ Result<int> Store::insertTransitions(RowId session_id,
     return Error{path_ + ": " + what + ": " + std::to_string(transitions.size()) +
                  " transitions is odd; expected a right and a left transition per step"};
   }
-  Transaction transaction(db_.get());
+  detail::Transaction transaction(db_.get());
   if (!transaction.beginError().empty()) {
     return Error{path_ + ": " + what + ": " + transaction.beginError()};
   }

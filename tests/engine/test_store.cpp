@@ -99,7 +99,7 @@ Fixture basicRows(Store& store) {
   Fixture ids;
   ids.rider = store.insertRider({"virtual cyclist", 42, "default"}).value();
   ids.pattern = store.insertPattern({wrappingPattern(), PatternOrigin::model_based, {}}).value();
-  ids.run = store.insertPipelineRun({"headless", 7, std::nullopt, "{}"}).value();
+  ids.run = store.insertPipelineRun({"headless", 7, std::nullopt, "{}", std::nullopt}).value();
   return ids;
 }
 
@@ -188,7 +188,8 @@ TEST_F(StoreTest, FreshFileIsWalWithForeignKeysAtTheCodesVersion) {
   // an independent look at the file's header and the migration record
   EXPECT_EQ(rawInteger(path, "PRAGMA user_version"), fes::store::kSchemaVersion);
   EXPECT_EQ(rawInteger(path, "PRAGMA application_id"), fes::store::kApplicationId);
-  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM sqlite_schema WHERE type = 'table'"), 11);
+  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM sqlite_schema WHERE type = 'table'"),
+            static_cast<std::int64_t>(fes::store::tableNames().size()));
   EXPECT_EQ(rawInteger(path,
                        "SELECT count(*) FROM schema_migrations WHERE version = 1 AND "
                        "applied_at GLOB '[0-9][0-9][0-9][0-9]-[0-9][0-9]-[0-9][0-9]T*Z'"),
@@ -202,7 +203,7 @@ TEST_F(StoreTest, ReopenIsIdempotent) {
   for (int i = 0; i < 3; ++i) {
     Store store = openOrFail(path);
     EXPECT_EQ(store.schemaVersion().value(), fes::store::kSchemaVersion);
-    EXPECT_EQ(store.countRows("schema_migrations").value(), 1);
+    EXPECT_EQ(store.countRows("schema_migrations").value(), fes::store::kSchemaVersion);
     EXPECT_EQ(store.countRows("riders").value(), 1);
   }
   EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM sqlite_schema"), objects);
@@ -223,7 +224,7 @@ TEST_F(StoreTest, RefusesADatabaseFromAFutureVersion) {
             std::string::npos)
       << store.error();
   EXPECT_EQ(rawInteger(path, "PRAGMA user_version"), future);  // left as it was
-  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM schema_migrations"), 1);
+  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM schema_migrations"), fes::store::kSchemaVersion);
 }
 
 TEST_F(StoreTest, NonSqliteFileGivesAClearError) {
@@ -278,13 +279,15 @@ TEST_F(StoreTest, RefusesAnotherProgramsDatabase) {
   EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM sqlite_schema"), 1);  // no tables added
 }
 
-// Test-only schema versions: what a future upgrade of the real schema will look like.
+// Test-only schema versions K + 1 and K + 2 (K = this build's): what a future upgrade of
+// the real schema will look like.
+constexpr int K = fes::store::kSchemaVersion;
 const std::vector<fes::store::Migration>& upgradedSchema() {
   static const std::vector<fes::store::Migration> list = [] {
     std::vector<fes::store::Migration> all = fes::store::migrations();
-    all.push_back({2, "riders get notes", "ALTER TABLE riders ADD COLUMN notes TEXT;"});
-    all.push_back(
-        {3, "riders notes default", "UPDATE riders SET notes = 'v3' WHERE notes IS NULL;"});
+    all.push_back({K + 1, "riders get remarks", "ALTER TABLE riders ADD COLUMN remarks TEXT;"});
+    all.push_back({K + 2, "riders remarks default",
+                   "UPDATE riders SET remarks = 'v3' WHERE remarks IS NULL;"});
     return all;
   }();
   return list;
@@ -296,21 +299,22 @@ TEST_F(StoreTest, MigrationsRunInOrderOnceEach) {
   {
     const fes::Result<Store> store = Store::open(path, upgradedSchema());
     ASSERT_TRUE(store.ok()) << store.error();
-    EXPECT_EQ(store->schemaVersion().value(), 3);
+    EXPECT_EQ(store->schemaVersion().value(), K + 2);
   }
-  // version 3 ran after version 2 (it needs the column version 2 added)
-  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM riders WHERE notes = 'v3'"), 1);
+  // version K + 2 ran after K + 1 (it needs the column K + 1 added)
+  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM riders WHERE remarks = 'v3'"), 1);
   EXPECT_EQ(rawInteger(path,
                        "SELECT group_concat(version, '') FROM "
                        "(SELECT version FROM schema_migrations ORDER BY version)"),
-            123);
-  // reopening at version 3 runs nothing again
+            1234);
+  // reopening at version K + 2 runs nothing again
   { ASSERT_TRUE(Store::open(path, upgradedSchema()).ok()); }
-  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM schema_migrations"), 3);
-  // and this build (version 1) now refuses it
+  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM schema_migrations"), K + 2);
+  // and this build (version K) now refuses it
   const fes::Result<Store> old = Store::open(path);
   ASSERT_FALSE(old.ok());
-  EXPECT_NE(old.error().find("schema version 3 is newer than this program's schema version 1"),
+  EXPECT_NE(old.error().find("schema version " + std::to_string(K + 2) +
+                             " is newer than this program's schema version " + std::to_string(K)),
             std::string::npos)
       << old.error();
 }
@@ -319,21 +323,26 @@ TEST_F(StoreTest, AFailingMigrationLeavesTheFileAtItsVersion) {
   const std::string path = file("broken_upgrade.db");
   { openOrFail(path); }
   std::vector<fes::store::Migration> list = fes::store::migrations();
-  list.push_back({2, "add a table", "CREATE TABLE extra (x INTEGER);"});
-  list.push_back({3, "broken", "ALTER TABLE no_such_table ADD COLUMN y INTEGER;"});
+  list.push_back({K + 1, "add a table", "CREATE TABLE extra (x INTEGER);"});
+  list.push_back({K + 2, "broken", "ALTER TABLE no_such_table ADD COLUMN y INTEGER;"});
   const fes::Result<Store> store = Store::open(path, list);
   ASSERT_FALSE(store.ok());
-  EXPECT_NE(store.error().find("schema migration to version 3 (broken) failed"), std::string::npos)
+  EXPECT_NE(store.error().find("schema migration to version " + std::to_string(K + 2) +
+                               " (broken) failed"),
+            std::string::npos)
       << store.error();
   EXPECT_NE(store.error().find("no_such_table"), std::string::npos) << store.error();
-  EXPECT_EQ(rawInteger(path, "PRAGMA user_version"), 1);
+  EXPECT_EQ(rawInteger(path, "PRAGMA user_version"), K);
   EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM sqlite_schema WHERE name = 'extra'"), 0);
-  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM schema_migrations"), 1);
+  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM schema_migrations"), K);
 
-  list.erase(list.begin() + 1);  // versions 1, 3: a gap
+  list.erase(list.begin() + K);  // versions 1..K, K + 2: a gap
   const fes::Result<Store> gap = Store::open(path, list);
   ASSERT_FALSE(gap.ok());
-  EXPECT_NE(gap.error().find("schema migration 2 has version 3"), std::string::npos) << gap.error();
+  EXPECT_NE(gap.error().find("schema migration " + std::to_string(K + 1) + " has version " +
+                             std::to_string(K + 2)),
+            std::string::npos)
+      << gap.error();
 }
 
 TEST_F(StoreTest, PatternJsonRoundTrip) {
@@ -618,7 +627,8 @@ TEST_F(StoreTest, ForeignKeysAreEnforced) {
 TEST_F(StoreTest, EvaluationsByPipelineRun) {
   Store store = openOrFail(file("evaluations.db"));
   const Fixture ids = basicRows(store);
-  const RowId other_run = store.insertPipelineRun({"second", 8, std::nullopt, "{}"}).value();
+  const RowId other_run =
+      store.insertPipelineRun({"second", 8, std::nullopt, "{}", std::nullopt}).value();
   const RowId session = store.insertSession(sessionRecord(ids, 1), randomRecording(5, 1)).value();
   fes::store::EvaluationRecord measured{ids.run, ids.pattern, ids.rider, session, 30.0, 49.83, 2.5};
   fes::store::EvaluationRecord simulated{other_run, ids.pattern, std::nullopt, std::nullopt,
