@@ -61,6 +61,12 @@ class VirtualCyclist final : public session::CrankSensor,
   // Time off the bike: no stimulation, fatigue recovers (exactly, with a = 0). The
   // session clock does not move.
   void rest(double seconds);
+  // What carries from one session to the next (startSession resets the rest): fatigue
+  // (fitness per channel), the sensor-noise generator, injected failures. Text,
+  // "fescycle.virtual-cyclist-state/1"; restoreState returns false on anything else and
+  // then changes nothing.
+  std::string saveState() const;
+  bool restoreState(const std::string& state);
 
   // --- failure injection, from a session time on, until clearFailures() ---
   void injectStaleSensor(double from_s);  // no reading delivered any more

@@ -50,4 +50,18 @@ std::string VirtualRig::describe() const {
   return "virtual cyclist '" + cyclist_->truth().name + "' (" + spec_ + ")";
 }
 
+namespace {
+constexpr const char* kSpecLine = "rig virtual ";
+}  // namespace
+
+std::optional<std::string> VirtualRig::saveState() const {
+  return kSpecLine + spec_ + "\n" + cyclist_->saveState();
+}
+
+bool VirtualRig::restoreState(const std::string& state) {
+  const std::string head = kSpecLine + spec_ + "\n";
+  if (state.compare(0, head.size(), head) != 0) return false;
+  return cyclist_->restoreState(state.substr(head.size()));
+}
+
 }  // namespace fes::devices

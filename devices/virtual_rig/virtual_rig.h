@@ -24,6 +24,10 @@ class VirtualRig final : public session::SessionRig {
   void prepareSession(double start_crank_deg) override;
   bool clearSafetyStop() override;
   std::string describe() const override;
+  // The cyclist's saveState, marked with the rider spec: a state restores only into a
+  // rig of the same spec.
+  std::optional<std::string> saveState() const override;
+  bool restoreState(const std::string& state) override;
 
   SafetyLayer& safety() { return *safety_; }
   // the rider's hidden truth, for tests and the study's report only

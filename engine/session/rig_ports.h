@@ -99,6 +99,17 @@ class SessionRig {
   // the stop cannot be cleared (e-stop pressed, device lost): the method must end.
   virtual bool clearSafetyStop() = 0;
   virtual std::string describe() const = 0;  // for reports: "virtual cyclist 'typical'"
+  // The rig's state between sessions: what prepareSession does not reset (a virtual
+  // rider's fatigue and sensor-noise generator), so a run resumed on a new rig object
+  // rides on as if never stopped. Nothing when the rig cannot say (a real rig: the person
+  // carries their state). Taken after a session, restored before the next.
+  virtual std::optional<std::string> saveState() const { return std::nullopt; }
+  // Restores a saveState() of the same kind of rig; false (and nothing changed) when the
+  // text is not one.
+  virtual bool restoreState(const std::string& state) {
+    (void)state;
+    return false;
+  }
 };
 
 // How normalised pattern intensity [0, 1] becomes pulses: intensity x the channel's

@@ -70,6 +70,7 @@ Recording runSession(const Pattern& pattern, const std::string& name,
     }
     rec.samples.push_back(s);
     if (options.progress) options.progress(s.time_s, s.cadence_rpm);
+    if (options.on_sample) options.on_sample(s);
   }
   if (assisting && rig.assist) rig.assist->setAssistTorque(0.0);
   rig.stimulator->send(commandFor(settings, {}, {}));

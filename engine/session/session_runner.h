@@ -27,6 +27,7 @@ struct SessionOptions {
   // Stimulation when no crank reading has arrived yet: none.
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(double time_s, double cadence_rpm)> progress;  // every update
+  std::function<void(const RecordingSample& sample)> on_sample;     // every recorded sample
 };
 
 // Rides `pattern` for options.seconds and returns the recording: samples at t = 0,
