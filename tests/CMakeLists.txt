@@ -15,7 +15,12 @@ foreach(test_source IN LISTS FES_ENGINE_TESTS)
                         GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE
     FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # test_study_*: reduced studies (minutes each), labelled `study`: `ctest --preset study`
+  set(labels unit)
+  if(test_name MATCHES "^test_study_")
+    set(labels study)
+  endif()
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${labels})
 endforeach()
 
 # One GoogleTest executable per tested devices unit: tests/devices/test_<unit>.cpp.
