@@ -19,7 +19,7 @@ packages=(
   qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6sql6-sqlite
   libfastrtps-dev libfastcdr-dev fastddsgen
   libgtest-dev libgmock-dev libbenchmark-dev
-  clang-format xvfb xauth
+  clang-format xvfb xauth x11-utils fonts-dejavu-core
 )
 
 install_packages() {
