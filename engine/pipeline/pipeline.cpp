@@ -39,8 +39,9 @@ Result<session::Recording> ride(session::SessionRig& rig, const Pattern& pattern
   return rec;
 }
 
-// Empty when the options can run; otherwise what is wrong.
-std::string validateOptions(const PipelineOptions& options) {
+}  // namespace
+
+std::string validatePipelineOptions(const PipelineOptions& options) {
   if (options.muscles != 2 && options.muscles != 3) {
     return "pipeline: muscles must be 2 or 3, got " + std::to_string(options.muscles);
   }
@@ -54,8 +55,6 @@ std::string validateOptions(const PipelineOptions& options) {
   }
   return {};
 }
-
-}  // namespace
 
 double sessionRewardBeta(const PipelineOptions& options) {
   return options.finetune_beta.value_or(options.beta);
@@ -126,9 +125,123 @@ void cadenceStatistics(const session::Recording& recording, double from_s, doubl
   *sd_rpm = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
 }
 
+rl::TrainingResult trainModelBased(const CyclingModel& model, const PipelineOptions& options) {
+  rl::TrainingOptions training = modelBasedTrainingOptions(options);
+  training.cancel = options.cancel;
+  training.progress = [&](int episode, int max_episodes, double episode_return, double best,
+                          double) {
+    if (options.on_episode) options.on_episode(episode, max_episodes, episode_return, best);
+    report(options, Stage::training, static_cast<double>(episode) / max_episodes,
+           "episode " + std::to_string(episode) + ", best test return " +
+               std::to_string(static_cast<int>(std::lround(best))));
+  };
+  return rl::trainModelBasedPattern(model, training);
+}
+
+Result<Pattern> modelBasedPattern(const rl::TrainingResult& training) {
+  if (training.extracted.pattern.muscles.empty()) {
+    return Error{
+        "pipeline: the learned policy never stimulates above the threshold, so there "
+        "is no model-based pattern (try more episodes or a smaller beta)"};
+  }
+  Pattern pattern = training.extracted.pattern;
+  pattern.name = "model-based";
+  return pattern;
+}
+
+Result<std::vector<session::PlannedSession>> plannedSessions(const PipelineOptions& options,
+                                                             const Pattern& model_based) {
+  return session::planSessions(model_based, options.plan);
+}
+
+Result<RiddenSession> ridePlannedSession(session::SessionRig& rig, const PipelineOptions& options,
+                                         const session::PlannedSession& planned) {
+  session::SessionOptions so = options.session;
+  so.seconds = planned.seconds;
+  so.cancel = options.cancel;
+  so.on_sample = options.on_sample;
+  const std::string name =
+      "session " + std::to_string(planned.ordinal) + ": " + planned.adjustment.name;
+  auto rec = ride(rig, planned.pattern, name, planned.rest_before_s, planned.start_crank_deg,
+                  options.stimulation, so);
+  if (!rec) return Error{rec.error()};
+  RiddenSession out;
+  SessionResult& s = out.session;
+  s.plan = planned;
+  s.recording = std::move(rec).value();
+  cadenceStatistics(s.recording, 0.5 * planned.seconds, &s.mean_rpm, &s.sd_rpm);
+  session::TransitionOptions to = options.transitions;
+  to.muscles = options.muscles;
+  to.beta = sessionRewardBeta(options);
+  out.transitions = session::toTransitions(s.recording, to).transitions;
+  s.first_transition = 0;
+  s.transitions = static_cast<int>(out.transitions.size());
+  return out;
+}
+
+Result<FineTuneStep> fineTuneOnSessions(const PipelineOptions& options,
+                                        const std::string& model_based_agent,
+                                        const std::vector<rl::LegTransition>& transitions) {
+  if (transitions.empty()) {
+    return Error{"pipeline: the sessions gave no usable transitions (all discarded or stopped)"};
+  }
+  rl::OfflineFineTuneOptions ft = options.finetune;
+  ft.seed = options.seed;
+  ft.cancel = options.cancel;
+  ft.progress = [&](int step, int steps, const rl::OfflineStepStats&) {
+    report(options, Stage::finetuning, static_cast<double>(step) / steps,
+           "gradient step " + std::to_string(step) + " of " + std::to_string(steps));
+  };
+  const int state_dim = 3 + options.muscles;
+  auto tuned = rl::fineTuneOffline(model_based_agent, transitions, state_dim, options.muscles, ft);
+  if (!tuned) return Error{"pipeline: fine-tuning: " + tuned.error()};
+  FineTuneStep out;
+  out.finetune = std::move(tuned).value();
+  if (out.finetune.cancelled || cancelled(options)) {
+    out.finetune.cancelled = true;
+    return out;
+  }
+  // the fine-tuned policy knows the rider's states, not the model's: extract it on the
+  // recorded states themselves, with a(t-1) as the rider got it. A self-fed ride (on the
+  // model or at the rider's cadence) lets a policy that leans on a(t-1) stretch its own
+  // windows; measured over riders 1-10 (CQL.md): -22.5 % (at cadence), -17.2 % (model),
+  // -14.7 % (states) at CQL weight 0.5 (the default then)
+  auto extracted = rl::fineTunedPatternOnStates(out.finetune.agent, options.muscles, transitions);
+  if (!extracted) return Error{"pipeline: " + extracted.error()};
+  out.fine_tuned = std::move(extracted).value();
+  report(options, Stage::finetuning, 1.0, "fine-tuned pattern extracted");
+  return out;
+}
+
+std::vector<std::pair<std::string, Pattern>> evaluationCandidates(const PipelineOptions& options,
+                                                                  const Pattern& model_based,
+                                                                  const Pattern& fine_tuned) {
+  std::vector<std::pair<std::string, Pattern>> candidates = {{"model_based", model_based},
+                                                             {"fine_tuned", fine_tuned}};
+  if (options.emg_pattern) candidates.emplace_back("emg", *options.emg_pattern);
+  return candidates;
+}
+
+Result<Evaluation> evaluateOnRider(session::SessionRig& rig, const PipelineOptions& options,
+                                   const std::string& label, const Pattern& pattern) {
+  session::SessionOptions eo = options.session;
+  eo.seconds = options.evaluation_s;
+  eo.cancel = options.cancel;
+  eo.on_sample = options.on_sample;
+  Evaluation e;
+  e.label = label;
+  e.pattern = pattern;
+  auto rec = ride(rig, e.pattern, "evaluation: " + e.label, options.evaluation_rest_s,
+                  options.evaluation_start_crank_deg, options.stimulation, eo);
+  if (!rec) return Error{rec.error()};
+  e.recording = std::move(rec).value();
+  cadenceStatistics(e.recording, 5.0, &e.mean_rpm, &e.sd_rpm);
+  return e;
+}
+
 Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRig& rig,
                                    const PipelineOptions& options) {
-  if (const std::string problem = validateOptions(options); !problem.empty()) {
+  if (const std::string problem = validatePipelineOptions(options); !problem.empty()) {
     return Error{problem};
   }
   const auto total_t0 = Clock::now();
@@ -137,14 +250,7 @@ Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRi
 
   // 1. model-based pattern
   auto t0 = Clock::now();
-  rl::TrainingOptions training = modelBasedTrainingOptions(options);
-  training.cancel = options.cancel;
-  training.progress = [&](int episode, int max_episodes, double, double best, double) {
-    report(options, Stage::training, static_cast<double>(episode) / max_episodes,
-           "episode " + std::to_string(episode) + ", best test return " +
-               std::to_string(static_cast<int>(std::lround(best))));
-  };
-  out.training = rl::trainModelBasedPattern(model, training);
+  out.training = trainModelBased(model, options);
   out.timings.train_s = secondsSince(t0);
   if (out.training.cancelled || cancelled(options)) {
     out.cancelled = true;
@@ -161,114 +267,65 @@ Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRi
 
 Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOptions& options,
                                       rl::TrainingResult training) {
-  if (const std::string problem = validateOptions(options); !problem.empty()) {
+  if (const std::string problem = validatePipelineOptions(options); !problem.empty()) {
     return Error{problem};
   }
-  if (training.extracted.pattern.muscles.empty()) {
-    return Error{
-        "pipeline: the learned policy never stimulates above the threshold, so there "
-        "is no model-based pattern (try more episodes or a smaller beta)"};
-  }
+  auto model_based = modelBasedPattern(training);
+  if (!model_based) return Error{model_based.error()};
   const auto total_t0 = Clock::now();
   PipelineResult out;
   out.rig = rig.describe();
   out.training = std::move(training);
-  out.model_based = out.training.extracted.pattern;
-  out.model_based.name = "model-based";
+  out.model_based = std::move(model_based).value();
   // 2. ten sessions
   auto t0 = Clock::now();
-  session::SessionPlanOptions plan_options = options.plan;
-  const auto plan = session::planSessions(out.model_based, plan_options);
+  const auto plan = plannedSessions(options, out.model_based);
   if (!plan) return Error{plan.error()};
-  session::TransitionOptions to = options.transitions;
-  to.muscles = options.muscles;
-  to.beta = sessionRewardBeta(options);
   for (const session::PlannedSession& planned : plan.value()) {
     if (cancelled(options)) {
       out.cancelled = true;
       return out;
     }
-    session::SessionOptions so = options.session;
-    so.seconds = planned.seconds;
-    so.cancel = options.cancel;
-    const std::string name =
-        "session " + std::to_string(planned.ordinal) + ": " + planned.adjustment.name;
-    auto rec = ride(rig, planned.pattern, name, planned.rest_before_s, planned.start_crank_deg,
-                    options.stimulation, so);
-    if (!rec) return Error{rec.error()};
-    SessionResult s;
-    s.plan = planned;
-    s.recording = std::move(rec).value();
-    cadenceStatistics(s.recording, 0.5 * planned.seconds, &s.mean_rpm, &s.sd_rpm);
-    const auto converted = session::toTransitions(s.recording, to);
+    auto ridden = ridePlannedSession(rig, options, planned);
+    if (!ridden) return Error{ridden.error()};
+    RiddenSession done = std::move(ridden).value();
+    SessionResult& s = done.session;
     s.first_transition = out.transitions.size();
-    s.transitions = static_cast<int>(converted.transitions.size());
-    out.transitions.insert(out.transitions.end(), converted.transitions.begin(),
-                           converted.transitions.end());
+    out.transitions.insert(out.transitions.end(), done.transitions.begin(), done.transitions.end());
     report(options, Stage::sessions, planned.ordinal / static_cast<double>(plan->size()),
-           name + ": " + std::to_string(static_cast<int>(std::lround(s.mean_rpm))) + " RPM");
+           s.recording.session + ": " + std::to_string(static_cast<int>(std::lround(s.mean_rpm))) +
+               " RPM");
     out.sessions.push_back(std::move(s));
   }
   out.timings.sessions_s = secondsSince(t0);
-  if (out.transitions.empty()) {
-    return Error{"pipeline: the sessions gave no usable transitions (all discarded or stopped)"};
-  }
 
   // 3. offline fine-tuning from the model-based agent, then the same extraction
   t0 = Clock::now();
-  rl::OfflineFineTuneOptions ft = options.finetune;
-  ft.seed = options.seed;
-  ft.cancel = options.cancel;
-  ft.progress = [&](int step, int steps, const rl::OfflineStepStats&) {
-    report(options, Stage::finetuning, static_cast<double>(step) / steps,
-           "gradient step " + std::to_string(step) + " of " + std::to_string(steps));
-  };
-  const int state_dim = 3 + options.muscles;
-  auto tuned =
-      rl::fineTuneOffline(out.training.agent, out.transitions, state_dim, options.muscles, ft);
-  if (!tuned) return Error{"pipeline: fine-tuning: " + tuned.error()};
-  out.finetune = std::move(tuned).value();
-  if (out.finetune.cancelled || cancelled(options)) {
+  auto tuned = fineTuneOnSessions(options, out.training.agent, out.transitions);
+  if (!tuned) return Error{tuned.error()};
+  FineTuneStep step = std::move(tuned).value();
+  out.finetune = std::move(step.finetune);
+  if (out.finetune.cancelled) {
     out.cancelled = true;
     return out;
   }
-  // the fine-tuned policy knows the rider's states, not the model's: extract it on the
-  // recorded states themselves, with a(t-1) as the rider got it. A self-fed ride (on the
-  // model or at the rider's cadence) lets a policy that leans on a(t-1) stretch its own
-  // windows; measured over riders 1-10 (CQL.md): -22.5 % (at cadence), -17.2 % (model),
-  // -14.7 % (states) at CQL weight 0.5 (the default then)
-  auto extracted =
-      rl::fineTunedPatternOnStates(out.finetune.agent, options.muscles, out.transitions);
-  if (!extracted) return Error{"pipeline: " + extracted.error()};
-  out.fine_tuned = std::move(extracted).value();
+  out.fine_tuned = std::move(step.fine_tuned);
   out.timings.finetune_s = secondsSince(t0);
-  report(options, Stage::finetuning, 1.0, "fine-tuned pattern extracted");
 
   // 4. 30-s evaluations on an equally rested rider
   t0 = Clock::now();
-  std::vector<std::pair<std::string, Pattern>> candidates = {
-      {"model_based", out.model_based}, {"fine_tuned", out.fine_tuned.pattern}};
-  if (options.emg_pattern) candidates.emplace_back("emg", *options.emg_pattern);
-  session::SessionOptions eo = options.session;
-  eo.seconds = options.evaluation_s;
-  eo.cancel = options.cancel;
+  const auto candidates = evaluationCandidates(options, out.model_based, out.fine_tuned.pattern);
   for (size_t k = 0; k < candidates.size(); ++k) {
     if (cancelled(options)) {
       out.cancelled = true;
       return out;
     }
-    Evaluation e;
-    e.label = candidates[k].first;
-    e.pattern = candidates[k].second;
-    auto rec = ride(rig, e.pattern, "evaluation: " + e.label, options.evaluation_rest_s,
-                    options.evaluation_start_crank_deg, options.stimulation, eo);
-    if (!rec) return Error{rec.error()};
-    e.recording = std::move(rec).value();
-    cadenceStatistics(e.recording, 5.0, &e.mean_rpm, &e.sd_rpm);
+    auto e = evaluateOnRider(rig, options, candidates[k].first, candidates[k].second);
+    if (!e) return Error{e.error()};
     report(options, Stage::evaluation,
            static_cast<double>(k + 1) / static_cast<double>(candidates.size()),
-           e.label + ": " + std::to_string(e.mean_rpm) + " RPM");
-    out.evaluations.push_back(std::move(e));
+           e->label + ": " + std::to_string(e->mean_rpm) + " RPM");
+    out.evaluations.push_back(std::move(e).value());
   }
   out.timings.evaluation_s = secondsSince(t0);
   out.timings.total_s = secondsSince(total_t0);

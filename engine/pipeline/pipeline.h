@@ -48,6 +48,10 @@ struct PipelineOptions {
   std::optional<Pattern> emg_pattern;  // evaluated too when given
   // stage, fraction of that stage done [0, 1], a short message
   std::function<void(Stage, double, const std::string&)> progress;
+  // every finished training episode: episode, max_episodes, its return, best test return
+  std::function<void(int, int, double, double)> on_episode;
+  // every sample of every session and evaluation as it is recorded (live traces)
+  std::function<void(const session::RecordingSample&)> on_sample;
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -108,6 +112,46 @@ const Evaluation* recommended(const PipelineResult& result);
 // Mean and sample sd of cadence over the samples with time >= from_s.
 void cadenceStatistics(const session::Recording& recording, double from_s, double* mean_rpm,
                        double* sd_rpm);
+
+// --- The method's steps, one function each. runPipeline / runRiderStages and the rider
+// project's resumable stages (project/stages.h) call the same ones, so a resumed run and
+// an uninterrupted one compute the same, to the bit. Each honours options.cancel and
+// reports through options.progress / on_sample.
+
+// Empty when the options can run; otherwise what is wrong.
+std::string validatePipelineOptions(const PipelineOptions& options);
+// 1. SAC on the model (modelBasedTrainingOptions, with options' progress and cancel).
+rl::TrainingResult trainModelBased(const CyclingModel& model, const PipelineOptions& options);
+// The training's pattern named "model-based"; an error when it never stimulates.
+Result<Pattern> modelBasedPattern(const rl::TrainingResult& training);
+// 2. The planned sessions (options.plan) of the model-based pattern.
+Result<std::vector<session::PlannedSession>> plannedSessions(const PipelineOptions& options,
+                                                             const Pattern& model_based);
+// One planned session ridden: rest, park, ride, statistics, its transitions (the
+// result's first_transition is 0). A cancelled ride ends early with stop_reason
+// "cancelled"; the caller checks options.cancel.
+struct RiddenSession {
+  SessionResult session;
+  std::vector<rl::LegTransition> transitions;
+};
+Result<RiddenSession> ridePlannedSession(session::SessionRig& rig, const PipelineOptions& options,
+                                         const session::PlannedSession& planned);
+// 3. CQL from the model-based agent on the sessions' transitions, then the fine-tuned
+// pattern extracted on the recorded states. finetune.cancelled when cancelled.
+struct FineTuneStep {
+  rl::OfflineFineTuneResult finetune;
+  rl::ExtractedPattern fine_tuned;
+};
+Result<FineTuneStep> fineTuneOnSessions(const PipelineOptions& options,
+                                        const std::string& model_based_agent,
+                                        const std::vector<rl::LegTransition>& transitions);
+// 4. What is evaluated, in order: model_based, fine_tuned, then emg when given.
+std::vector<std::pair<std::string, Pattern>> evaluationCandidates(const PipelineOptions& options,
+                                                                  const Pattern& model_based,
+                                                                  const Pattern& fine_tuned);
+// One evaluation ride on an equally rested rider.
+Result<Evaluation> evaluateOnRider(session::SessionRig& rig, const PipelineOptions& options,
+                                   const std::string& label, const Pattern& pattern);
 
 // Errors (invalid options, a safety stop that cannot be cleared) are values; the rig is
 // left with the stimulator stopped.

@@ -7,10 +7,8 @@
 #include <system_error>
 
 #include "core/file_io.h"
-#include "pipeline/run_settings.h"
 #include "plot/report_plots.h"
 #include "session/recording_csv.h"
-#include "store/store.h"
 
 namespace fes::pipeline {
 
@@ -32,123 +30,6 @@ plot::CadenceTrace traceOf(const std::string& name, const session::Recording& r)
     t.cadence_rpm.push_back(s.cadence_rpm);
   }
   return t;
-}
-
-store::SessionRecord sessionRecord(store::RowId run_id, int ordinal, store::RowId pattern_id,
-                                   store::RowId rider_id, store::SessionKind kind, double planned_s,
-                                   double start_crank_deg, const ReportContext& c, double mean_rpm,
-                                   double sd_rpm) {
-  store::SessionRecord rec;
-  rec.pipeline_run_id = run_id;
-  rec.ordinal = ordinal;
-  rec.pattern_id = pattern_id;
-  rec.rider_id = rider_id;
-  rec.kind = kind;
-  rec.planned_s = planned_s;
-  rec.start_crank_deg = start_crank_deg;
-  rec.assisted = c.options.session.assisted_start;
-  rec.mean_rpm = mean_rpm;
-  rec.sd_rpm = sd_rpm;
-  return rec;
-}
-
-// The project database of this run: every pattern, both trainings with their agents,
-// every session with samples and transitions, and the evaluations.
-Result<bool> writeDatabase(const PipelineResult& r, const ReportContext& c,
-                           const std::string& path) {
-  auto opened = store::Store::open(path);
-  if (!opened) return Error{opened.error()};
-  store::Store db = std::move(opened).value();
-#define FES_TRY(var, expr)                     \
-  auto var##_r = (expr);                       \
-  if (!var##_r) return Error{var##_r.error()}; \
-  const auto var = var##_r.value()
-  FES_TRY(setup_id, db.insertSetup(c.setup));
-  FES_TRY(model_id, db.insertModel({setup_id, "{}",
-                                    "18 Hill-type muscles, " + std::to_string(c.options.muscles) +
-                                        " stimulated groups per leg"}));
-  FES_TRY(rider_id, db.insertRider({r.rig, std::nullopt, c.rider_spec}));
-  store::PipelineRunRecord run;
-  run.label = "headless";
-  run.seed = static_cast<std::int64_t>(c.options.seed);
-  run.setup_id = setup_id;
-  run.settings_json = runSettingsJson(c.options);
-  FES_TRY(run_id, db.insertPipelineRun(run));
-  FES_TRY(model_based_id,
-          db.insertPattern({r.model_based, store::PatternOrigin::model_based, std::nullopt}));
-  store::TrainingRunRecord sac;
-  sac.kind = store::TrainingKind::sac;
-  sac.pipeline_run_id = run_id;
-  sac.setup_id = setup_id;
-  sac.model_id = model_id;
-  sac.produced_pattern_id = model_based_id;
-  sac.agent.assign(r.training.agent.begin(), r.training.agent.end());
-  sac.wall_s = r.training.wall_s;
-  sac.settings_json = sacSettingsJson(c.options);
-  FES_TRY(sac_id, db.insertTrainingRun(sac));
-  (void)sac_id;
-  for (const SessionResult& s : r.sessions) {
-    store::RowId pattern_id = model_based_id;
-    if (s.plan.ordinal > 1) {
-      FES_TRY(variant_id, db.insertPattern({s.plan.pattern, store::PatternOrigin::session_variant,
-                                            model_based_id}));
-      pattern_id = variant_id;
-    }
-    const store::SessionRecord rec =
-        sessionRecord(run_id, s.plan.ordinal, pattern_id, rider_id, store::SessionKind::adjustment,
-                      s.plan.seconds, s.plan.start_crank_deg, c, s.mean_rpm, s.sd_rpm);
-    FES_TRY(session_id, db.insertSession(rec, s.recording));
-    // the very transitions the fine-tuning used, this session's slice of them
-    const auto first = r.transitions.begin() + static_cast<std::ptrdiff_t>(s.first_transition);
-    const std::vector<rl::LegTransition> transitions(first, first + s.transitions);
-    FES_TRY(rows, db.insertTransitions(session_id, transitions, 3 + c.options.muscles,
-                                       c.options.muscles));
-    (void)rows;
-  }
-  store::RowId fine_tuned_id = 0;
-  if (!r.fine_tuned.pattern.muscles.empty()) {
-    FES_TRY(id, db.insertPattern(
-                    {r.fine_tuned.pattern, store::PatternOrigin::fine_tuned, model_based_id}));
-    fine_tuned_id = id;
-  }
-  store::TrainingRunRecord cql;
-  cql.kind = store::TrainingKind::cql;
-  cql.pipeline_run_id = run_id;
-  cql.setup_id = setup_id;
-  cql.model_id = model_id;
-  cql.from_pattern_id = model_based_id;
-  if (fine_tuned_id > 0) cql.produced_pattern_id = fine_tuned_id;
-  cql.agent.assign(r.finetune.agent.begin(), r.finetune.agent.end());
-  cql.wall_s = r.finetune.wall_s;
-  cql.settings_json = cqlSettingsJson(c.options);
-  FES_TRY(cql_id, db.insertTrainingRun(cql));
-  (void)cql_id;
-  int ordinal = 0;
-  for (const Evaluation& e : r.evaluations) {
-    store::RowId pattern_id = model_based_id;
-    if (e.label == "fine_tuned") pattern_id = fine_tuned_id;
-    if (e.label == "emg") {
-      FES_TRY(id, db.insertPattern({e.pattern, store::PatternOrigin::emg, std::nullopt}));
-      pattern_id = id;
-    }
-    if (pattern_id == 0) continue;
-    const store::SessionRecord rec = sessionRecord(
-        run_id, ++ordinal, pattern_id, rider_id, store::SessionKind::evaluation,
-        c.options.evaluation_s, c.options.evaluation_start_crank_deg, c, e.mean_rpm, e.sd_rpm);
-    FES_TRY(session_id, db.insertSession(rec, e.recording));
-    store::EvaluationRecord ev;
-    ev.pipeline_run_id = run_id;
-    ev.pattern_id = pattern_id;
-    ev.rider_id = rider_id;
-    ev.session_id = session_id;
-    ev.duration_s = c.options.evaluation_s;
-    ev.mean_rpm = e.mean_rpm;
-    ev.sd_rpm = e.sd_rpm;
-    FES_TRY(evaluation_id, db.insertEvaluation(ev));
-    (void)evaluation_id;
-  }
-#undef FES_TRY
-  return true;
 }
 
 }  // namespace
@@ -242,15 +123,8 @@ Result<std::vector<std::string>> writePipelineOutputs(const PipelineResult& r, R
   ec_options.title = "Cadence in the evaluations";
   ec_options.regions.push_back({0.0, 5.0, "start-up (not averaged)", ""});
   figure("evaluation_cadence", plot::cadenceTracesSvg(evaluation_traces, ec_options));
-  // database
-  if (failure.empty()) {
-    auto db = writeDatabase(r, c, (staging / "fescycle.db").string());
-    if (!db)
-      failure = "database: " + db.error();
-    else
-      written.push_back("fescycle.db");
-    c.files.emplace_back("database", "fescycle.db");
-  }
+  // the project database is live beside the report (written by the stages, not here)
+  if (!options.database.empty()) c.files.emplace_back("database", options.database);
   // report last: it lists the files
   text("report.json", reportJson(r, c));
   if (!failure.empty()) {

@@ -4,9 +4,10 @@
 //   patterns/*.json              model_based, fine_tuned, emg, session_01..10
 //   recordings/*.csv             every session and evaluation, as ridden
 //   plots/*.svg (+ .png)         learning curve, pattern dials, cadence traces
-//   fescycle.db                  the project database (store/SCHEMA.md)
 // Written into a staging folder beside DIR and moved in only when all of it succeeded,
-// so a failed run never leaves half a report.
+// so a failed run never leaves half a report. The project database (store/SCHEMA.md,
+// project/) is not written here: the stages commit to it as they go, and the report is
+// regenerated from it (project::loadRunResult).
 #include <functional>
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ using PngWriter = std::function<std::string(const std::string& svg, const std::s
 struct OutputOptions {
   std::string out_dir;
   PngWriter png;  // null: SVG only
+  // the project database's path relative to out_dir, listed in report.json's files as
+  // "database" (it is not written here); empty: not listed
+  std::string database;
 };
 
 // Returns the paths written, relative to out_dir, in order.
