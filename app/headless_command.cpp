@@ -3,8 +3,10 @@
 #include <QCommandLineParser>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
-#include <map>
+#include <optional>
+#include <vector>
 
 #include "cli_input.h"
 #include "emg/emg_pattern.h"
@@ -16,7 +18,10 @@
 #include "pipeline_cli_options.h"
 #include "png_export.h"
 #include "progress_bar.h"
+#include "project/run_settings_json.h"
+#include "project/stages.h"
 #include "resource_paths.h"
+#include "test_kill_hook.h"
 #include "virtual_rig/virtual_rig.h"
 
 namespace fes::app {
@@ -24,13 +29,189 @@ namespace {
 
 int invalid(const std::string& message) { return reportInvalidInput("--headless", message); }
 
+int failure(const std::string& message) {
+  std::cerr << "fescycle: " << message << "\n";
+  return kExitFailure;
+}
+
+constexpr const char* kProjectFile = "fescycle.db";
+
+struct HeadlessRun {
+  project::RiderProject project;
+  store::RowId run = 0;
+  std::string how;  // "new run 2 ..." / "resuming run 1 ..."
+};
+
+// An error of openHeadlessRun: invalid input (exit 2, nothing written) or a failure.
+struct OpenError {
+  std::string message;
+  bool invalid = false;
+};
+
+// "measure, model, training, session 1-3": the stages a run has completed
+std::string completedText(const project::NextStage& next, int sessions) {
+  using project::StageId;
+  std::vector<std::string> done;
+  const StageId order[] = {StageId::measure, StageId::model, StageId::training};
+  for (const StageId stage : order) {
+    if (next.stage > stage) done.emplace_back(project::toString(stage));
+  }
+  const int rode = next.stage == StageId::session  ? next.session_ordinal - 1
+                   : next.stage > StageId::session ? sessions
+                                                   : 0;
+  if (rode > 0) done.push_back(rode == 1 ? "session 1" : "sessions 1-" + std::to_string(rode));
+  if (next.stage > StageId::finetuning) done.emplace_back("finetuning");
+  std::string text;
+  for (const std::string& d : done) text += (text.empty() ? "" : ", ") + d;
+  return text.empty() ? "none" : text;
+}
+
+std::string stageText(const project::NextStage& next) {
+  std::string text = project::toString(next.stage);
+  if (next.stage == project::StageId::session) {
+    text.append(" ").append(std::to_string(next.session_ordinal));
+  }
+  return text;
+}
+
+// Opens DIR/fescycle.db (creating DIR and the project when new) and picks the run: the
+// newest one when it is unfinished and began with these settings and this setup (an
+// unfinished run with other settings is refused: invalid input), else a new one.
+class OpenResult {
+ public:
+  OpenResult(HeadlessRun run) : run_(std::move(run)) {}      // NOLINT
+  OpenResult(OpenError error) : error_(std::move(error)) {}  // NOLINT
+  explicit operator bool() const { return run_.has_value(); }
+  HeadlessRun& value() { return *run_; }
+  const std::string& error() const { return error_.message; }
+  const OpenError* operator->() const { return &error_; }
+
+ private:
+  std::optional<HeadlessRun> run_;
+  OpenError error_;
+};
+
+OpenResult openHeadlessRun(const std::string& out_dir, const Setup& setup,
+                           const project::RunSettings& settings) {
+  namespace fs = std::filesystem;
+  const std::string path = (fs::path(out_dir) / kProjectFile).string();
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    auto opened = project::RiderProject::open(path);
+    if (!opened) return OpenError{opened.error(), false};
+    project::RiderProject p = std::move(opened).value();
+    auto current = p.currentRun();
+    if (!current) return OpenError{current.error(), false};
+    if (current.value()) {
+      const store::RowId run = *current.value();
+      auto next = project::nextStage(p, run);
+      auto stored = p.runSettings(run);
+      auto stored_setup = p.runSetup(run);
+      // a run of an older fescycle (no stage records) cannot be resumed: a new run follows
+      if (next && stored && stored_setup && next->stage != project::StageId::done) {
+        std::string difference = project::firstSettingDifference(stored.value(), settings);
+        if (difference.empty() && toJson(stored_setup.value()) != toJson(setup)) {
+          difference =
+              "--setup: the setup differs from the run's ('" + stored_setup.value().name + "')";
+        }
+        if (!difference.empty()) {
+          return OpenError{path + ": run " + std::to_string(run) +
+                               " is unfinished (next: " + stageText(next.value()) +
+                               ") and began with other settings: " + difference +
+                               ". Re-run with the same options to continue it, or choose "
+                               "another --out",
+                           true};
+        }
+        HeadlessRun chosen{std::move(p), run, ""};
+        chosen.how = "resuming run " + std::to_string(run) + " of " + path +
+                     "; completed stages (skipped): " +
+                     completedText(next.value(), settings.options.plan.sessions) +
+                     "; next: " + stageText(next.value());
+        return chosen;
+      }
+    }
+    auto run = project::measureStage(p, setup, settings);
+    if (!run) return OpenError{run.error(), true};
+    HeadlessRun chosen{std::move(p), run.value(), ""};
+    chosen.how =
+        "new run " + std::to_string(run.value()) + " in " + path + " (earlier runs are kept)";
+    return chosen;
+  }
+  fs::create_directories(out_dir, ec);
+  if (ec) return OpenError{"cannot create " + out_dir + ": " + ec.message(), false};
+  auto created = project::RiderProject::create(path, "virtual cyclist " + settings.rig_spec);
+  if (!created) return OpenError{created.error(), false};
+  project::RiderProject p = std::move(created).value();
+  auto run = project::measureStage(p, setup, settings);
+  if (!run) return OpenError{run.error(), true};
+  HeadlessRun chosen{std::move(p), run.value(), ""};
+  chosen.how = "new project " + path + ", run " + std::to_string(run.value());
+  return chosen;
+}
+
+// Runs every remaining stage of the run, each with a progress bar; returns the model
+// build time (for the report).
+Result<double> runStages(project::RiderProject& p, store::RowId run, session::SessionRig& rig) {
+  TestKillHook kill_hook;
+  for (;;) {
+    auto next = project::nextStage(p, run);
+    if (!next) return Error{next.error()};
+    if (next->stage == project::StageId::done) break;
+    const std::string name = stageText(next.value());
+    ProgressBar bar(name);
+    const auto t0 = std::chrono::steady_clock::now();
+    project::StageContext context;
+    context.progress = [&](double fraction, const std::string& message) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      bar.update(fraction, message, fraction > 0.02 ? elapsed / fraction * (1.0 - fraction) : -1.0);
+    };
+    kill_hook.arm(&context, next.value());
+    Result<project::StageOutcome> outcome = Error{"no stage"};
+    switch (next->stage) {
+      case project::StageId::model:
+        outcome = project::modelStage(p, run);
+        break;
+      case project::StageId::training:
+        outcome = project::trainingStage(p, run, context);
+        break;
+      case project::StageId::session:
+        outcome = project::sessionStage(p, run, rig, context);
+        break;
+      case project::StageId::finetuning:
+        outcome = project::fineTuneStage(p, run, context);
+        break;
+      case project::StageId::evaluation:
+        outcome = project::evaluationStage(p, run, rig, context);
+        break;
+      case project::StageId::measure:
+      case project::StageId::done:
+        return Error{p.path() + ": run " + std::to_string(run) + " has no setup stage"};
+    }
+    if (!outcome) {
+      bar.finish("failed");
+      return Error{outcome.error()};
+    }
+    bar.finish(outcome->summary);
+  }
+  auto completions = p.store().stageCompletions(run);
+  if (!completions) return Error{completions.error()};
+  double model_s = 0.0;
+  for (const auto& c : completions.value()) {
+    if (c.record.stage == "model") model_s = c.record.wall_s;
+  }
+  return model_s;
+}
+
 }  // namespace
 
 int runHeadlessCommand(const QStringList& arguments) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
       "The whole method without a display: model, SAC, ten sessions on the rider, CQL "
-      "fine-tuning, 30-s evaluations; report, patterns, recordings, plots and database in DIR.");
+      "fine-tuning, 30-s evaluations, as stages over the rider project DIR/fescycle.db (a "
+      "re-run continues an unfinished run where it stopped); then report, patterns, "
+      "recordings and plots in DIR, regenerated from the project.");
   const QCommandLineOption headless_opt("headless", "Run without a display.");
   const QCommandLineOption setup_opt = setupOption();
   const QCommandLineOption muscles_opt = musclesOption();
@@ -65,11 +246,9 @@ int runHeadlessCommand(const QStringList& arguments) {
   const std::string setup_path = parser.value(setup_opt).toStdString();
   const auto setup = loadSetup(setup_path);
   if (!setup) return invalid(setup.error());
-  const auto model_t0 = std::chrono::steady_clock::now();
-  const auto model = CyclingModel::build(setup.value(), ModelOptions{}, setup_path);
-  if (!model) return invalid(model.error());
-  const double model_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - model_t0).count();
+  if (const auto model = CyclingModel::build(setup.value(), ModelOptions{}, setup_path); !model) {
+    return invalid(model.error());
+  }
   if (parser.isSet(emg_opt)) {
     const auto recording = emg::loadEmgRecording(parser.value(emg_opt).toStdString());
     if (!recording) return invalid(recording.error());
@@ -78,48 +257,45 @@ int runHeadlessCommand(const QStringList& arguments) {
     options.emg_pattern = emg_result->pattern;
     options.emg_pattern->name = "EMG-based";
   }
+  if (const std::string problem = pipeline::validatePipelineOptions(options); !problem.empty()) {
+    return invalid(problem);
+  }
   const std::string cyclist = parser.value(cyclist_opt).toStdString();
   auto rig = devices::VirtualRig::create(setup.value(), cyclist, options.stimulation);
   if (!rig) return invalid("--cyclist: " + rig.error());
+  project::RunSettings settings;
+  settings.options = options;
+  settings.rig_spec = cyclist;
+  settings.label = "headless";
 
+  // the rider project: DIR/fescycle.db, continued where an earlier command stopped
+  const std::string out_dir = parser.value(out_opt).toStdString();
+  auto chosen = openHeadlessRun(out_dir, setup.value(), settings);
+  if (!chosen) return chosen->invalid ? invalid(chosen.error()) : failure(chosen.error());
+  HeadlessRun& session = chosen.value();
   std::cerr << "fescycle: setup '" << setup->name << "', " << options.muscles << " muscles, seed "
             << options.seed << ", rider: " << rig.value()->describe() << "\n";
-  std::map<pipeline::Stage, std::unique_ptr<ProgressBar>> bars;
-  pipeline::Stage current = pipeline::Stage::model;
-  auto stage_start = std::chrono::steady_clock::now();
-  options.progress = [&](pipeline::Stage stage, double fraction, const std::string& message) {
-    if (stage == pipeline::Stage::done) return;
-    if (stage != current) {
-      if (bars.count(current)) bars[current]->finish("done");
-      current = stage;
-      stage_start = std::chrono::steady_clock::now();
-      bars[stage] = std::make_unique<ProgressBar>(pipeline::toString(stage));
-    }
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
-    bars[stage]->update(fraction, message,
-                        fraction > 0.02 ? elapsed / fraction * (1.0 - fraction) : -1.0);
-  };
-  auto result = pipeline::runPipeline(model.value(), *rig.value(), options);
-  if (bars.count(current)) bars[current]->finish("done");
-  if (!result) {
-    std::cerr << "fescycle: " << result.error() << "\n";
-    return kExitFailure;
-  }
-  if (result->cancelled) {
-    std::cerr << "fescycle: cancelled; nothing written\n";
-    return kExitFailure;
-  }
+  std::cerr << "fescycle: " << session.how << "\n";
 
+  const auto ran = runStages(session.project, session.run, *rig.value());
+  if (!ran) return failure(ran.error());
+
+  // the report files, regenerated from the project
+  auto result = project::loadRunResult(session.project, session.run);
+  if (!result) return failure(result.error());
+  auto run_setup = session.project.runSetup(session.run);
+  if (!run_setup) return failure(run_setup.error());
   pipeline::ReportContext context;
   context.version = FES_VERSION;
   context.setup_source = setup_path;
-  context.setup = setup.value();
-  context.rider_spec = cyclist;
-  context.options = options;
-  context.model_build_s = model_s;
+  context.setup = run_setup.value();
+  context.rider_spec = settings.rig_spec;
+  context.options = settings.options;
+  context.options.progress = nullptr;
+  context.model_build_s = ran.value();
   pipeline::OutputOptions output;
-  output.out_dir = parser.value(out_opt).toStdString();
+  output.out_dir = out_dir;
+  output.database = kProjectFile;
   if (!parser.isSet(svg_only_opt)) {
     output.png = [](const std::string& svg, const std::string& path) {
       return writePng(svg, path, 1000);
@@ -127,7 +303,8 @@ int runHeadlessCommand(const QStringList& arguments) {
   }
   const auto written = pipeline::writePipelineOutputs(result.value(), context, output);
   if (!written) {
-    std::cerr << "fescycle: " << written.error() << " (nothing written)\n";
+    std::cerr << "fescycle: " << written.error() << " (no report file written; the project "
+              << "database keeps every completed stage)\n";
     return kExitFailure;
   }
   const pipeline::PipelineResult& r = result.value();
@@ -148,8 +325,9 @@ int runHeadlessCommand(const QStringList& arguments) {
       "%zu sessions, %zu transitions; timings: train %.1f s, sessions %.1f s, "
       "fine-tune %.1f s, evaluation %.1f s, total %.1f s\n",
       r.sessions.size(), r.transitions.size(), r.timings.train_s, r.timings.sessions_s,
-      r.timings.finetune_s, r.timings.evaluation_s, r.timings.total_s + model_s);
-  std::printf("report: %s/report.json (%zu files)\n", output.out_dir.c_str(), written->size());
+      r.timings.finetune_s, r.timings.evaluation_s, r.timings.total_s + ran.value());
+  std::printf("report: %s/report.json (%zu files); project: %s/%s (run %lld)\n", out_dir.c_str(),
+              written->size(), out_dir.c_str(), kProjectFile, static_cast<long long>(session.run));
   return kExitOk;
 }
 

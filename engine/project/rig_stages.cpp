@@ -1,0 +1,203 @@
+// The stages that ride the rig: the planned sessions, one at a time, and the evaluations.
+// Before riding, the rig gets the state the run's previous ride left it in (a virtual
+// rider's fatigue and sensor noise), so a run resumed in a new process, on a new rig
+// object, rides on exactly as if it had never stopped.
+#include <chrono>
+#include <cmath>
+
+#include "project/run_rows.h"
+#include "project/stages.h"
+
+namespace fes::project {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using detail::cancelled;
+using detail::cancelledOutcome;
+using detail::rowsAt;
+using detail::secondsSince;
+
+// The rig as the session `after` left it: restored from its snapshot unless the rig is in
+// that state already (an uninterrupted run: then nothing is touched).
+Result<bool> restoreRigAfter(const store::Store& db, store::RowId session_id,
+                             session::SessionRig& rig) {
+  auto snapshot = db.rigSnapshot(session_id);
+  if (!snapshot) return Error{snapshot.error()};
+  if (!snapshot.value() || !snapshot.value()->state) return true;
+  const std::string& state = *snapshot.value()->state;
+  const std::optional<std::string> current = rig.saveState();
+  if (current && *current == state) return true;
+  if (!rig.restoreState(state)) {
+    return Error{db.path() + ": the rig (" + rig.describe() +
+                 ") cannot take the state the run's previous session left (is it the rig the "
+                 "run began on?)"};
+  }
+  return true;
+}
+
+Result<store::StoredPattern> modelBasedOf(const store::Store& db, const detail::RunRows& rows) {
+  auto sac = db.loadTrainingRun(*rows.sac_id);
+  if (!sac) return Error{sac.error()};
+  if (!sac->produced_pattern_id) return Error{db.path() + ": the SAC training has no pattern"};
+  return db.loadPattern(*sac->produced_pattern_id);
+}
+
+store::SessionRecord sessionRecord(const detail::RunRows& rows, int ordinal,
+                                   store::RowId pattern_id, store::SessionKind kind,
+                                   double planned_s, double start_crank_deg, double mean_rpm,
+                                   double sd_rpm) {
+  store::SessionRecord rec;
+  rec.pipeline_run_id = rows.run.id;
+  rec.ordinal = ordinal;
+  rec.pattern_id = pattern_id;
+  rec.rider_id = rows.run.record.rider_id.value_or(0);
+  rec.kind = kind;
+  rec.planned_s = planned_s;
+  rec.start_crank_deg = start_crank_deg;
+  rec.assisted = rows.settings.options.session.assisted_start;
+  rec.mean_rpm = mean_rpm;
+  rec.sd_rpm = sd_rpm;
+  return rec;
+}
+
+}  // namespace
+
+Result<StageOutcome> sessionStage(RiderProject& project, store::RowId run, session::SessionRig& rig,
+                                  const StageContext& context) {
+  NextStage at;
+  auto rows = rowsAt(project, run, StageId::session, &at);
+  if (!rows) return Error{rows.error()};
+  store::Store& db = project.store();
+  auto model_based = modelBasedOf(db, rows.value());
+  if (!model_based) return Error{model_based.error()};
+  const pipeline::PipelineOptions options = detail::stageOptions(rows->settings, context);
+  auto plan = pipeline::plannedSessions(options, model_based->record.pattern);
+  if (!plan) return Error{plan.error()};
+  const int k = at.session_ordinal;
+  if (k < 1 || k > static_cast<int>(plan->size())) {
+    return Error{db.path() + ": session " + std::to_string(k) + " is not in the plan"};
+  }
+  if (const auto previous = rows->sessions.find(k - 1); previous != rows->sessions.end()) {
+    if (auto restored = restoreRigAfter(db, previous->second, rig); !restored) {
+      return Error{restored.error()};
+    }
+  }
+  const session::PlannedSession& planned = plan.value()[static_cast<std::size_t>(k - 1)];
+  const auto t0 = Clock::now();
+  auto ridden = pipeline::ridePlannedSession(rig, options, planned);
+  if (!ridden) return Error{ridden.error()};
+  const double wall_s = secondsSince(t0);
+  if (cancelled(context)) return cancelledOutcome(at);
+  const pipeline::SessionResult& s = ridden->session;
+  const std::string summary = s.recording.session + ": " +
+                              std::to_string(static_cast<int>(std::lround(s.mean_rpm))) + " RPM";
+  const store::RigSnapshot snapshot{rig.describe(), rig.saveState()};
+  auto done = detail::commitStage(
+      db, {run, "session", k, wall_s, summary, std::nullopt},
+      [&]() -> Result<std::optional<store::RowId>> {
+        store::RowId pattern_id = model_based->id;
+        if (!(planned.pattern == model_based->record.pattern)) {
+          auto id = db.insertPattern(
+              {planned.pattern, store::PatternOrigin::session_variant, model_based->id});
+          if (!id) return Error{id.error()};
+          pattern_id = id.value();
+        }
+        auto session_id = db.insertSession(
+            sessionRecord(rows.value(), k, pattern_id, store::SessionKind::adjustment,
+                          planned.seconds, planned.start_crank_deg, s.mean_rpm, s.sd_rpm),
+            s.recording);
+        if (!session_id) return Error{session_id.error()};
+        auto count = db.insertTransitions(session_id.value(), ridden->transitions,
+                                          3 + options.muscles, options.muscles);
+        if (!count) return Error{count.error()};
+        if (auto saved = db.insertRigSnapshot(session_id.value(), snapshot); !saved) {
+          return Error{saved.error()};
+        }
+        return std::optional<store::RowId>(session_id.value());
+      });
+  if (!done) return Error{done.error()};
+  return detail::completedOutcome(project, run, at, summary);
+}
+
+Result<StageOutcome> evaluationStage(RiderProject& project, store::RowId run,
+                                     session::SessionRig& rig, const StageContext& context) {
+  NextStage at;
+  auto rows = rowsAt(project, run, StageId::evaluation, &at);
+  if (!rows) return Error{rows.error()};
+  store::Store& db = project.store();
+  auto model_based = modelBasedOf(db, rows.value());
+  if (!model_based) return Error{model_based.error()};
+  auto cql = db.loadTrainingRun(*rows->cql_id);
+  if (!cql) return Error{cql.error()};
+  std::optional<store::StoredPattern> fine_tuned;
+  if (cql->produced_pattern_id) {
+    auto loaded = db.loadPattern(*cql->produced_pattern_id);
+    if (!loaded) return Error{loaded.error()};
+    fine_tuned = std::move(loaded).value();
+  }
+  if (!rows->sessions.empty()) {
+    if (auto restored = restoreRigAfter(db, rows->sessions.rbegin()->second, rig); !restored) {
+      return Error{restored.error()};
+    }
+  }
+  const pipeline::PipelineOptions options = detail::stageOptions(rows->settings, context);
+  const auto candidates = pipeline::evaluationCandidates(
+      options, model_based->record.pattern, fine_tuned ? fine_tuned->record.pattern : Pattern{});
+  const auto t0 = Clock::now();
+  std::vector<pipeline::Evaluation> evaluations;
+  std::vector<store::RigSnapshot> snapshots;
+  std::string summary = "evaluation:";
+  for (const auto& [label, pattern] : candidates) {
+    if (cancelled(context)) return cancelledOutcome(at);
+    auto e = pipeline::evaluateOnRider(rig, options, label, pattern);
+    if (!e) return Error{e.error()};
+    summary +=
+        " " + label + " " + std::to_string(static_cast<int>(std::lround(e->mean_rpm))) + " RPM";
+    evaluations.push_back(std::move(e).value());
+    snapshots.push_back({rig.describe(), rig.saveState()});
+  }
+  if (cancelled(context)) return cancelledOutcome(at);
+  const double wall_s = secondsSince(t0);
+  auto done = detail::commitStage(
+      db, {run, "evaluation", 0, wall_s, summary, std::nullopt},
+      [&]() -> Result<std::optional<store::RowId>> {
+        int ordinal = 0;
+        for (std::size_t i = 0; i < evaluations.size(); ++i) {
+          const pipeline::Evaluation& e = evaluations[i];
+          store::RowId pattern_id = model_based->id;
+          if (e.label == "fine_tuned") {
+            // an empty fine-tuned pattern (never above threshold) cannot be stored
+            if (!fine_tuned) continue;
+            pattern_id = fine_tuned->id;
+          } else if (e.label == "emg") {
+            auto id = db.insertPattern({e.pattern, store::PatternOrigin::emg, std::nullopt});
+            if (!id) return Error{id.error()};
+            pattern_id = id.value();
+          }
+          auto session_id = db.insertSession(
+              sessionRecord(rows.value(), ++ordinal, pattern_id, store::SessionKind::evaluation,
+                            options.evaluation_s, options.evaluation_start_crank_deg, e.mean_rpm,
+                            e.sd_rpm),
+              e.recording);
+          if (!session_id) return Error{session_id.error()};
+          store::EvaluationRecord ev;
+          ev.pipeline_run_id = run;
+          ev.pattern_id = pattern_id;
+          ev.rider_id = rows->run.record.rider_id;
+          ev.session_id = session_id.value();
+          ev.duration_s = options.evaluation_s;
+          ev.mean_rpm = e.mean_rpm;
+          ev.sd_rpm = e.sd_rpm;
+          if (auto id = db.insertEvaluation(ev); !id) return Error{id.error()};
+          if (auto saved = db.insertRigSnapshot(session_id.value(), snapshots[i]); !saved) {
+            return Error{saved.error()};
+          }
+        }
+        return std::optional<store::RowId>{};
+      });
+  if (!done) return Error{done.error()};
+  return detail::completedOutcome(project, run, at, summary);
+}
+
+}  // namespace fes::project

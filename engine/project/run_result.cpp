@@ -1,0 +1,132 @@
+// loadRunResult: a run as a PipelineResult, read back from the project (what the report
+// files are regenerated from). Everything the method computed is stored exactly (doubles
+// as REAL, transitions as float32 blobs, summaries as round-trip JSON), and the session
+// plan is recomputed from the stored model-based pattern, as the session stage made it.
+#include "project/run_rows.h"
+#include "project/stages.h"
+#include "project/training_summary.h"
+
+namespace fes::project {
+
+namespace {
+
+std::string textOf(const std::vector<std::uint8_t>& blob) { return {blob.begin(), blob.end()}; }
+
+// the label runPipeline gives an evaluated pattern of this origin
+std::string evaluationLabel(store::PatternOrigin origin) {
+  switch (origin) {
+    case store::PatternOrigin::fine_tuned:
+      return "fine_tuned";
+    case store::PatternOrigin::emg:
+      return "emg";
+    default:
+      return "model_based";
+  }
+}
+
+Result<std::vector<rl::LegTransition>> transitionsOf(const store::Store& db,
+                                                     store::RowId session_id) {
+  auto stored = db.transitions(session_id);
+  if (!stored) return Error{stored.error()};
+  std::vector<rl::LegTransition> out;
+  out.reserve(stored->size());
+  for (const store::StoredTransition& t : stored.value()) out.push_back(t.transition);
+  return out;
+}
+
+}  // namespace
+
+Result<pipeline::PipelineResult> loadRunResult(const RiderProject& project, store::RowId run) {
+  const store::Store& db = project.store();
+  auto rows_read = detail::readRunRows(db, run);
+  if (!rows_read) return Error{rows_read.error()};
+  const detail::RunRows& rows = rows_read.value();
+  pipeline::PipelineResult r;
+  const std::string where = db.path() + ": pipeline run " + std::to_string(run);
+  std::optional<store::RowId> model_based_id;
+  if (rows.sac_id) {
+    auto sac = db.loadTrainingRun(*rows.sac_id);
+    if (!sac) return Error{sac.error()};
+    auto training = sacSummaryFromJson(sac->summary_json, where);
+    if (!training) return Error{training.error()};
+    r.training = std::move(training).value();
+    r.training.agent = textOf(sac->agent);
+    model_based_id = sac->produced_pattern_id;
+    if (model_based_id) {
+      auto pattern = db.loadPattern(*model_based_id);
+      if (!pattern) return Error{pattern.error()};
+      r.model_based = pattern->record.pattern;
+    }
+  }
+  if (!rows.sessions.empty()) {
+    auto plan = pipeline::plannedSessions(rows.settings.options, r.model_based);
+    if (!plan) return Error{plan.error()};
+    for (const auto& [ordinal, session_id] : rows.sessions) {
+      auto stored = db.loadSession(session_id);
+      if (!stored) return Error{stored.error()};
+      auto transitions = transitionsOf(db, session_id);
+      if (!transitions) return Error{transitions.error()};
+      pipeline::SessionResult s;
+      if (ordinal < 1 || ordinal > static_cast<int>(plan->size())) {
+        return Error{where + ": session " + std::to_string(ordinal) + " is not in the plan"};
+      }
+      s.plan = plan.value()[static_cast<std::size_t>(ordinal - 1)];
+      s.recording = stored->recording;
+      s.mean_rpm = stored->record.mean_rpm.value_or(0.0);
+      s.sd_rpm = stored->record.sd_rpm.value_or(0.0);
+      s.first_transition = r.transitions.size();
+      s.transitions = static_cast<int>(transitions->size());
+      r.transitions.insert(r.transitions.end(), transitions->begin(), transitions->end());
+      r.sessions.push_back(std::move(s));
+      if (r.rig.empty()) {
+        auto snapshot = db.rigSnapshot(session_id);
+        if (!snapshot) return Error{snapshot.error()};
+        if (snapshot.value()) r.rig = snapshot.value()->rig;
+      }
+    }
+  }
+  if (rows.cql_id) {
+    auto cql = db.loadTrainingRun(*rows.cql_id);
+    if (!cql) return Error{cql.error()};
+    if (auto ok = cqlSummaryFromJson(cql->summary_json, where, &r.finetune, &r.fine_tuned); !ok) {
+      return Error{ok.error()};
+    }
+    r.finetune.agent = textOf(cql->agent);
+    r.finetune.cql_agent = textOf(cql->continuation);
+    if (cql->produced_pattern_id) {
+      auto pattern = db.loadPattern(*cql->produced_pattern_id);
+      if (!pattern) return Error{pattern.error()};
+      r.fine_tuned.pattern = pattern->record.pattern;
+    }
+  }
+  auto evaluations = db.evaluations(run);
+  if (!evaluations) return Error{evaluations.error()};
+  for (const store::StoredEvaluation& stored : evaluations.value()) {
+    auto pattern = db.loadPattern(stored.record.pattern_id);
+    if (!pattern) return Error{pattern.error()};
+    pipeline::Evaluation e;
+    e.label = evaluationLabel(pattern->record.origin);
+    e.pattern = pattern->record.pattern;
+    if (stored.record.session_id) {
+      auto session = db.loadSession(*stored.record.session_id);
+      if (!session) return Error{session.error()};
+      e.recording = session->recording;
+      if (r.rig.empty()) {
+        auto snapshot = db.rigSnapshot(*stored.record.session_id);
+        if (!snapshot) return Error{snapshot.error()};
+        if (snapshot.value()) r.rig = snapshot.value()->rig;
+      }
+    }
+    e.mean_rpm = stored.record.mean_rpm;
+    e.sd_rpm = stored.record.sd_rpm;
+    r.evaluations.push_back(std::move(e));
+  }
+  r.timings.train_s = rows.train_s;
+  r.timings.sessions_s = rows.sessions_s;
+  r.timings.finetune_s = rows.finetune_s;
+  r.timings.evaluation_s = rows.evaluation_s;
+  r.timings.total_s = rows.train_s + rows.sessions_s + rows.finetune_s + rows.evaluation_s;
+  return r;
+}
+
+}  // namespace fes::project

@@ -1,0 +1,193 @@
+#include "project/run_settings_json.h"
+
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/run_settings.h"
+
+namespace fes::project {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr const char* kRunFormat = "fescycle.run-settings/1";
+
+// JSON has no NaN: a NaN setting (e.g. an unset SAC target entropy) is stored as null
+Json number(double v) { return std::isnan(v) ? Json(nullptr) : Json(v); }
+double numberOf(const Json& j) {
+  return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
+}
+
+// The resumable settings, flat, in a fixed order (firstSettingDifference walks them).
+Json runObject(const RunSettings& s) {
+  const pipeline::PipelineOptions& o = s.options;
+  const rl::TrainingOptions& t = o.training;
+  Json j;
+  j["format"] = kRunFormat;
+  j["label"] = s.label;
+  j["rig"] = s.rig_spec;
+  j["muscles"] = o.muscles;
+  j["beta"] = o.beta;
+  j["finetune_beta"] = o.finetune_beta ? Json(*o.finetune_beta) : Json(nullptr);
+  j["seed"] = o.seed;
+  j["max_episodes"] = t.max_episodes;
+  j["min_episodes"] = t.min_episodes;
+  j["test_every"] = t.test_every;
+  j["plateau_tests"] = t.plateau_tests;
+  j["plateau_tolerance"] = t.plateau_tolerance;
+  j["test_starts"] = t.test_starts;
+  j["random_episodes"] = t.random_episodes;
+  j["updates_per_episode"] = t.updates_per_episode;
+  j["noise_exponent"] = t.noise_exponent;
+  j["target_entropy_per_muscle"] = t.target_entropy_per_muscle;
+  j["cadence_input"] = rl::cadenceInputName(t.cadence_input);
+  j["candidate_fraction"] = t.candidate_fraction;
+  j["selection_start_angles"] = t.selection.start_angles;
+  j["selection_seconds"] = t.selection.seconds;
+  j["selection_min_revolutions"] = t.selection.min_revolutions;
+  j["screen_starts"] = t.screen_starts;
+  j["screen_margin_rpm"] = t.screen_margin_rpm;
+  j["learners"] = t.learners;
+  j["sac_hidden"] = t.sac.hidden;
+  j["sac_gamma"] = t.sac.gamma;
+  j["sac_tau"] = t.sac.tau;
+  j["sac_actor_lr"] = t.sac.actor_lr;
+  j["sac_critic_lr"] = t.sac.critic_lr;
+  j["sac_alpha_lr"] = t.sac.alpha_lr;
+  j["sac_batch_size"] = t.sac.batch_size;
+  j["sac_initial_alpha"] = t.sac.initial_alpha;
+  j["sac_target_entropy"] = number(t.sac.target_entropy);
+  j["sessions"] = o.plan.sessions;
+  j["session_s"] = o.plan.seconds;
+  j["rest_between_sessions_s"] = o.plan.rest_s;
+  j["update_period_s"] = o.session.update_period_s;
+  j["assisted_start"] = o.session.assisted_start;
+  j["assist_torque_Nm"] = o.session.assist_torque_Nm;
+  j["assist_s"] = o.session.assist_s;
+  j["start_up_deg"] = o.session.start_up_deg;
+  j["transition_step_s"] = o.transitions.step_s;
+  j["discard_assisted"] = o.transitions.discard_assisted;
+  j["discard_start_up"] = o.transitions.discard_start_up;
+  j["finetune_steps"] = o.finetune.gradient_steps;
+  j["return_steps"] = o.finetune.return_steps;
+  j["cql_weight"] = o.finetune.cql.weight;
+  j["cql_samples"] = o.finetune.cql.samples;
+  j["cql_temperature"] = o.finetune.cql.temperature;
+  j["max_current_mA"] = o.stimulation.max_current_mA;
+  j["pulse_width_us"] = o.stimulation.pulse_width_us;
+  j["frequency_Hz"] = o.stimulation.frequency_Hz;
+  j["evaluation_s"] = o.evaluation_s;
+  j["evaluation_rest_s"] = o.evaluation_rest_s;
+  j["evaluation_start_crank_deg"] = o.evaluation_start_crank_deg;
+  j["emg_pattern"] = o.emg_pattern ? Json::parse(toJson(*o.emg_pattern)) : Json(nullptr);
+  return j;
+}
+
+}  // namespace
+
+std::string runSettingsToJson(const RunSettings& settings) {
+  Json j = Json::parse(pipeline::runSettingsJson(settings.options));
+  j["run"] = runObject(settings);
+  return j.dump();
+}
+
+Result<RunSettings> runSettingsFromJson(const std::string& text, const std::string& where) {
+  RunSettings s;
+  std::string field = "run";
+  try {
+    const Json doc = Json::parse(text);
+    const Json& j = doc.at("run");
+    if (j.at("format") != kRunFormat) {
+      return Error{where + ": settings: format " + j.at("format").dump() + ", expected " +
+                   kRunFormat};
+    }
+    auto get = [&](const char* key) -> const Json& {
+      field = key;
+      return j.at(key);
+    };
+    pipeline::PipelineOptions& o = s.options;
+    rl::TrainingOptions& t = o.training;
+    s.label = get("label").get<std::string>();
+    s.rig_spec = get("rig").get<std::string>();
+    o.muscles = get("muscles").get<int>();
+    o.beta = get("beta").get<double>();
+    if (!get("finetune_beta").is_null()) o.finetune_beta = get("finetune_beta").get<double>();
+    o.seed = get("seed").get<std::uint64_t>();
+    t.max_episodes = get("max_episodes").get<int>();
+    t.min_episodes = get("min_episodes").get<int>();
+    t.test_every = get("test_every").get<int>();
+    t.plateau_tests = get("plateau_tests").get<int>();
+    t.plateau_tolerance = get("plateau_tolerance").get<double>();
+    t.test_starts = get("test_starts").get<int>();
+    t.random_episodes = get("random_episodes").get<int>();
+    t.updates_per_episode = get("updates_per_episode").get<int>();
+    t.noise_exponent = get("noise_exponent").get<double>();
+    t.target_entropy_per_muscle = get("target_entropy_per_muscle").get<double>();
+    const auto cadence = rl::parseCadenceInput(get("cadence_input").get<std::string>());
+    if (!cadence) return Error{where + ": settings: unknown cadence_input"};
+    t.cadence_input = *cadence;
+    t.candidate_fraction = get("candidate_fraction").get<double>();
+    t.selection.start_angles = get("selection_start_angles").get<int>();
+    t.selection.seconds = get("selection_seconds").get<double>();
+    t.selection.min_revolutions = get("selection_min_revolutions").get<double>();
+    t.screen_starts = get("screen_starts").get<int>();
+    t.screen_margin_rpm = get("screen_margin_rpm").get<double>();
+    t.learners = get("learners").get<int>();
+    t.sac.hidden = get("sac_hidden").get<int>();
+    t.sac.gamma = get("sac_gamma").get<double>();
+    t.sac.tau = get("sac_tau").get<double>();
+    t.sac.actor_lr = get("sac_actor_lr").get<double>();
+    t.sac.critic_lr = get("sac_critic_lr").get<double>();
+    t.sac.alpha_lr = get("sac_alpha_lr").get<double>();
+    t.sac.batch_size = get("sac_batch_size").get<int>();
+    t.sac.initial_alpha = get("sac_initial_alpha").get<double>();
+    t.sac.target_entropy = numberOf(get("sac_target_entropy"));
+    o.plan.sessions = get("sessions").get<int>();
+    o.plan.seconds = get("session_s").get<double>();
+    o.plan.rest_s = get("rest_between_sessions_s").get<double>();
+    o.session.update_period_s = get("update_period_s").get<double>();
+    o.session.assisted_start = get("assisted_start").get<bool>();
+    o.session.assist_torque_Nm = get("assist_torque_Nm").get<double>();
+    o.session.assist_s = get("assist_s").get<double>();
+    o.session.start_up_deg = get("start_up_deg").get<double>();
+    o.transitions.step_s = get("transition_step_s").get<double>();
+    o.transitions.discard_assisted = get("discard_assisted").get<bool>();
+    o.transitions.discard_start_up = get("discard_start_up").get<bool>();
+    o.finetune.gradient_steps = get("finetune_steps").get<int>();
+    o.finetune.return_steps = get("return_steps").get<int>();
+    o.finetune.cql.weight = get("cql_weight").get<double>();
+    o.finetune.cql.samples = get("cql_samples").get<int>();
+    o.finetune.cql.temperature = get("cql_temperature").get<double>();
+    o.stimulation.max_current_mA =
+        get("max_current_mA").get<std::array<double, session::kStimulationChannels>>();
+    o.stimulation.pulse_width_us = get("pulse_width_us").get<double>();
+    o.stimulation.frequency_Hz = get("frequency_Hz").get<double>();
+    o.evaluation_s = get("evaluation_s").get<double>();
+    o.evaluation_rest_s = get("evaluation_rest_s").get<double>();
+    o.evaluation_start_crank_deg = get("evaluation_start_crank_deg").get<double>();
+    if (!get("emg_pattern").is_null()) {
+      auto pattern = parsePattern(get("emg_pattern").dump(), where + ": settings: emg_pattern");
+      if (!pattern) return Error{pattern.error()};
+      o.emg_pattern = std::move(pattern).value();
+    }
+  } catch (const std::exception& e) {
+    return Error{where + ": settings: " + field + ": " + e.what()};
+  }
+  return s;
+}
+
+std::string firstSettingDifference(const RunSettings& stored, const RunSettings& given) {
+  const Json a = runObject(stored), b = runObject(given);
+  for (auto it = a.begin(); it != a.end(); ++it) {
+    if (it.key() == "label") continue;  // who started it, not how the method runs
+    const Json& other = b.at(it.key());
+    if (it.value() != other) {
+      return it.key() + ": " + it.value().dump() + " in the project, " + other.dump() + " given";
+    }
+  }
+  return {};
+}
+
+}  // namespace fes::project

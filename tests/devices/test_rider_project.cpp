@@ -1,0 +1,342 @@
+// The method as resumable stages over a rider project (engine/project/): every stage in
+// order -- with a cancelled session attempt, a closed and reopened project and a new rig
+// object in the middle -- gives, read back with loadRunResult, the same result as
+// runPipeline to the bit; nextStage walks measure -> model -> training -> sessions ->
+// finetuning -> evaluation -> done; a finished stage is refused; a cancelled stage commits
+// nothing; a second run accumulates beside the first. Reduced budget: 10 SAC episodes of
+// one learner, 4 sessions, 10 CQL steps, 5-s evaluations.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <bit>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "../support/shipped_resources.h"
+#include "pipeline/report.h"
+#include "project/run_settings_json.h"
+#include "project/stages.h"
+#include "virtual_rig/virtual_rig.h"
+
+namespace {
+
+using namespace fes;
+namespace fs = std::filesystem;
+using project::NextStage;
+using project::StageId;
+
+pipeline::PipelineOptions reducedOptions() {
+  pipeline::PipelineOptions o;
+  o.seed = 1;
+  o.beta = 0.1;  // a pattern that stimulates after only 10 episodes
+  o.training.max_episodes = 10;
+  o.training.learners = 1;
+  o.plan.sessions = 4;
+  o.finetune.gradient_steps = 10;
+  o.evaluation_s = 5.0;
+  o.emg_pattern = fes::testing::shippedDefaultPattern();
+  o.emg_pattern->name = "EMG-based";
+  return o;
+}
+
+project::RunSettings reducedSettings() {
+  project::RunSettings s;
+  s.options = reducedOptions();
+  s.rig_spec = "fatigable";  // fatigue carries across sessions: the rig state matters
+  s.label = "test";
+  return s;
+}
+
+std::unique_ptr<devices::VirtualRig> newRig() {
+  auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "fatigable", {});
+  EXPECT_TRUE(rig) << rig.error();
+  return std::move(rig).value();
+}
+
+std::string projectPath(const std::string& folder, const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("fes_rider_project_" + std::to_string(::getpid())) / folder;
+  fs::create_directories(dir);
+  fs::remove(dir / name);
+  return (dir / name).string();
+}
+
+// The report of a result, without its wall-clock timings: every number the method computed.
+nlohmann::json reportOf(const pipeline::PipelineResult& r) {
+  pipeline::ReportContext c;
+  c.setup = fes::testing::shippedDefaultSetup();
+  c.options = reducedOptions();
+  auto j = nlohmann::json::parse(pipeline::reportJson(r, c));
+  j.erase("timings_s");
+  j["finetune"].erase("wall_s");
+  return j;
+}
+
+bool sameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+bool sameBits(float a, float b) {
+  return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b);
+}
+
+void expectSameRecording(const session::Recording& a, const session::Recording& b) {
+  EXPECT_EQ(a.session, b.session);
+  EXPECT_EQ(a.pattern, b.pattern) << a.session;
+  EXPECT_TRUE(sameBits(a.sample_period_s, b.sample_period_s));
+  EXPECT_EQ(a.stopped_by_safety, b.stopped_by_safety);
+  EXPECT_EQ(a.stop_reason, b.stop_reason);
+  ASSERT_EQ(a.samples.size(), b.samples.size()) << a.session;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    const auto& x = a.samples[i];
+    const auto& y = b.samples[i];
+    bool same = sameBits(x.time_s, y.time_s) && sameBits(x.crank_angle_deg, y.crank_angle_deg) &&
+                sameBits(x.cadence_rpm, y.cadence_rpm) && x.assisted == y.assisted &&
+                x.start_up == y.start_up;
+    for (int g = 0; g < kMuscleGroupCount; ++g) {
+      same = same && sameBits(x.stimulation_right[g], y.stimulation_right[g]) &&
+             sameBits(x.stimulation_left[g], y.stimulation_left[g]);
+    }
+    ASSERT_TRUE(same) << a.session << ", sample " << i;
+  }
+}
+
+void expectSameTransitions(const std::vector<rl::LegTransition>& a,
+                           const std::vector<rl::LegTransition>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    bool same = sameBits(a[i].reward, b[i].reward);
+    for (std::size_t d = 0; d < a[i].state.values.size(); ++d) {
+      same = same && sameBits(a[i].state.values[d], b[i].state.values[d]) &&
+             sameBits(a[i].next_state.values[d], b[i].next_state.values[d]);
+    }
+    for (std::size_t m = 0; m < a[i].action.size(); ++m) {
+      same = same && sameBits(a[i].action[m], b[i].action[m]);
+    }
+    ASSERT_TRUE(same) << "transition " << i;
+  }
+}
+
+// One project taken through every stage, the way a user with interruptions would.
+class RiderProjectStages : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    state_ = new State;
+    State& s = *state_;
+    // the reference: the whole method in one call
+    {
+      auto model = CyclingModel::build(fes::testing::shippedDefaultSetup());
+      ASSERT_TRUE(model) << model.error();
+      auto rig = newRig();
+      auto reference = pipeline::runPipeline(model.value(), *rig, reducedOptions());
+      ASSERT_TRUE(reference) << reference.error();
+      s.reference = std::move(reference).value();
+    }
+    s.path = projectPath("stages", "rider.fescycle");
+    auto created = project::RiderProject::create(s.path, "Ann");
+    ASSERT_TRUE(created) << created.error();
+    auto p = std::make_unique<project::RiderProject>(std::move(created).value());
+    auto run = project::measureStage(*p, fes::testing::shippedDefaultSetup(), reducedSettings());
+    ASSERT_TRUE(run) << run.error();
+    s.run = run.value();
+    auto rig = newRig();
+    project::StageContext context;
+    auto record = [&]() {
+      auto next = project::nextStage(*p, s.run);
+      ASSERT_TRUE(next) << next.error();
+      s.sequence.push_back(next.value());
+    };
+    record();
+    ASSERT_TRUE(project::modelStage(*p, s.run));
+    record();
+    ASSERT_TRUE(project::trainingStage(*p, s.run, context));
+    record();
+    ASSERT_TRUE(project::sessionStage(*p, s.run, *rig, context));
+    record();
+    // session 2: a first attempt cancelled half-way commits nothing
+    {
+      std::atomic<bool> cancel{false};
+      project::StageContext cancelling;
+      cancelling.cancel = &cancel;
+      int samples = 0;
+      cancelling.ride = [&](double, double, double) {
+        if (++samples == 200) cancel = true;
+      };
+      s.rows_before_cancel = p->store().countRows("session_samples").value();
+      auto outcome = project::sessionStage(*p, s.run, *rig, cancelling);
+      ASSERT_TRUE(outcome) << outcome.error();
+      s.cancelled_outcome = outcome.value();
+      s.rows_after_cancel = p->store().countRows("session_samples").value();
+      record();
+    }
+    ASSERT_TRUE(project::sessionStage(*p, s.run, *rig, context));
+    record();
+    // the window closes: project and rig gone; reopened, a new rig object rides on
+    p.reset();
+    rig.reset();
+    auto reopened = project::RiderProject::open(s.path);
+    ASSERT_TRUE(reopened) << reopened.error();
+    p = std::make_unique<project::RiderProject>(std::move(reopened).value());
+    rig = newRig();
+    for (int k = 3; k <= 4; ++k) {
+      auto outcome = project::sessionStage(*p, s.run, *rig, context);
+      ASSERT_TRUE(outcome) << outcome.error();
+      s.session_summaries.push_back(outcome->summary);
+      record();
+    }
+    s.refused_session = project::sessionStage(*p, s.run, *rig, context).error();
+    ASSERT_TRUE(project::fineTuneStage(*p, s.run, context));
+    record();
+    ASSERT_TRUE(project::evaluationStage(*p, s.run, *rig, context));
+    record();
+    s.refused_model = project::modelStage(*p, s.run).error();
+    auto loaded = project::loadRunResult(*p, s.run);
+    ASSERT_TRUE(loaded) << loaded.error();
+    s.loaded = std::move(loaded).value();
+    s.project = std::move(p);
+  }
+  static void TearDownTestSuite() { delete state_; }
+
+  struct State {
+    pipeline::PipelineResult reference, loaded;
+    std::string path;
+    store::RowId run = 0;
+    std::vector<NextStage> sequence;
+    project::StageOutcome cancelled_outcome;
+    std::int64_t rows_before_cancel = 0, rows_after_cancel = 0;
+    std::vector<std::string> session_summaries;
+    std::string refused_session, refused_model;
+    std::unique_ptr<project::RiderProject> project;
+  };
+  static State* state_;
+};
+RiderProjectStages::State* RiderProjectStages::state_ = nullptr;
+
+TEST_F(RiderProjectStages, NextStageWalksTheMethodInOrder) {
+  ASSERT_TRUE(state_->project);
+  const std::vector<NextStage> expected = {{StageId::model, 0},      {StageId::training, 0},
+                                           {StageId::session, 1},    {StageId::session, 2},
+                                           {StageId::session, 2},    {StageId::session, 3},
+                                           {StageId::session, 4},    {StageId::finetuning, 0},
+                                           {StageId::evaluation, 0}, {StageId::done, 0}};
+  ASSERT_EQ(state_->sequence.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(state_->sequence[i], expected[i])
+        << i << ": " << project::toString(state_->sequence[i].stage) << " "
+        << state_->sequence[i].session_ordinal;
+  }
+  EXPECT_NE(state_->session_summaries.front().find("session 3: "), std::string::npos)
+      << state_->session_summaries.front();
+  EXPECT_NE(state_->session_summaries.front().find(" RPM"), std::string::npos);
+}
+
+TEST_F(RiderProjectStages, ACancelledSessionCommitsNothing) {
+  ASSERT_TRUE(state_->project);
+  EXPECT_TRUE(state_->cancelled_outcome.cancelled);
+  EXPECT_EQ(state_->cancelled_outcome.next, (NextStage{StageId::session, 2}));
+  EXPECT_EQ(state_->rows_after_cancel, state_->rows_before_cancel);
+}
+
+TEST_F(RiderProjectStages, AFinishedStageIsRefused) {
+  ASSERT_TRUE(state_->project);
+  EXPECT_NE(state_->refused_session.find("never"), std::string::npos) << state_->refused_session;
+  EXPECT_NE(state_->refused_session.find("finetuning"), std::string::npos)
+      << state_->refused_session;
+  EXPECT_NE(state_->refused_model.find("not model"), std::string::npos) << state_->refused_model;
+  const store::Store& db = state_->project->store();
+  EXPECT_EQ(db.countRows("stage_completions").value(), 1 + 1 + 1 + 4 + 1 + 1);
+  EXPECT_EQ(db.countRows("sessions").value(), 4 + 3);
+  EXPECT_EQ(db.countRows("rig_snapshots").value(), 4 + 3);
+}
+
+TEST_F(RiderProjectStages, LoadRunResultEqualsRunPipelineToTheBit) {
+  ASSERT_TRUE(state_->project);
+  const pipeline::PipelineResult& a = state_->reference;
+  const pipeline::PipelineResult& b = state_->loaded;
+  EXPECT_EQ(a.rig, b.rig);
+  EXPECT_EQ(a.model_based, b.model_based);
+  EXPECT_EQ(a.training.agent, b.training.agent);
+  ASSERT_EQ(a.training.episode_returns.size(), b.training.episode_returns.size());
+  for (std::size_t i = 0; i < a.training.episode_returns.size(); ++i) {
+    EXPECT_TRUE(sameBits(a.training.episode_returns[i], b.training.episode_returns[i])) << i;
+  }
+  EXPECT_EQ(a.training.extracted.pattern, b.training.extracted.pattern);
+  ASSERT_EQ(a.sessions.size(), 4u);
+  ASSERT_EQ(b.sessions.size(), 4u);
+  for (std::size_t k = 0; k < a.sessions.size(); ++k) {
+    EXPECT_EQ(a.sessions[k].plan.pattern, b.sessions[k].plan.pattern) << k;
+    expectSameRecording(a.sessions[k].recording, b.sessions[k].recording);
+    EXPECT_TRUE(sameBits(a.sessions[k].mean_rpm, b.sessions[k].mean_rpm)) << k;
+    EXPECT_EQ(a.sessions[k].first_transition, b.sessions[k].first_transition) << k;
+    EXPECT_EQ(a.sessions[k].transitions, b.sessions[k].transitions) << k;
+  }
+  expectSameTransitions(a.transitions, b.transitions);
+  EXPECT_EQ(a.finetune.agent, b.finetune.agent);
+  EXPECT_EQ(a.finetune.cql_agent, b.finetune.cql_agent);
+  EXPECT_EQ(a.fine_tuned.pattern, b.fine_tuned.pattern);
+  ASSERT_EQ(a.evaluations.size(), 3u);
+  ASSERT_EQ(b.evaluations.size(), 3u);
+  for (std::size_t k = 0; k < a.evaluations.size(); ++k) {
+    EXPECT_EQ(a.evaluations[k].label, b.evaluations[k].label);
+    EXPECT_EQ(a.evaluations[k].pattern, b.evaluations[k].pattern);
+    expectSameRecording(a.evaluations[k].recording, b.evaluations[k].recording);
+    EXPECT_TRUE(sameBits(a.evaluations[k].mean_rpm, b.evaluations[k].mean_rpm)) << k;
+  }
+  // and so every number of the report (all but wall-clock timings)
+  EXPECT_EQ(reportOf(a), reportOf(b));
+}
+
+TEST_F(RiderProjectStages, ASecondRunAccumulatesBesideTheFirst) {
+  ASSERT_TRUE(state_->project);
+  project::RiderProject& p = *state_->project;
+  const std::int64_t sessions = p.store().countRows("sessions").value();
+  project::RunSettings other = reducedSettings();
+  other.options.seed = 2;
+  auto second = project::measureStage(p, fes::testing::shippedDefaultSetup(), other);
+  ASSERT_TRUE(second) << second.error();
+  EXPECT_NE(second.value(), state_->run);
+  EXPECT_EQ(p.currentRun().value(), std::optional<store::RowId>(second.value()));
+  EXPECT_EQ(project::nextStage(p, second.value()).value(), (NextStage{StageId::model, 0}));
+  EXPECT_EQ(project::nextStage(p, state_->run).value(), (NextStage{StageId::done, 0}));
+  EXPECT_EQ(p.store().countRows("sessions").value(), sessions);
+  EXPECT_EQ(p.runSettings(second.value()).value().options.seed, 2u);
+  EXPECT_EQ(project::firstSettingDifference(p.runSettings(state_->run).value(), other),
+            "seed: 1 in the project, 2 given");
+  const auto summary = p.summary();
+  ASSERT_TRUE(summary) << summary.error();
+  EXPECT_EQ(summary->rider_name, "Ann");
+  EXPECT_EQ(summary->runs, 2);
+  EXPECT_EQ(summary->next, (NextStage{StageId::model, 0}));
+  EXPECT_EQ(summary->sessions_done, 0);
+  ASSERT_TRUE(p.addNote("therapist", "quadriceps window looks early", std::nullopt));
+  EXPECT_EQ(p.store().notes().value().size(), 1u);
+  // the first run reads back as before
+  auto again = project::loadRunResult(p, state_->run);
+  ASSERT_TRUE(again) << again.error();
+  EXPECT_EQ(reportOf(again.value()), reportOf(state_->loaded));
+  // and the project is listed in its folder
+  const auto listed = project::listProjects(fs::path(state_->path).parent_path().string());
+  ASSERT_EQ(listed.size(), 1u);
+  EXPECT_EQ(listed[0].runs, 2);
+}
+
+TEST(RiderProject, RunSettingsRoundTripAndProjectFiles) {
+  project::RunSettings s = reducedSettings();
+  s.options.finetune_beta = 0.25;
+  const auto back = project::runSettingsFromJson(project::runSettingsToJson(s), "test");
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(project::firstSettingDifference(s, back.value()), "");
+  EXPECT_EQ(back->options.finetune_beta, std::optional<double>(0.25));
+  EXPECT_EQ(back->options.emg_pattern, s.options.emg_pattern);
+  const std::string path = projectPath("files", "Ann Smith.fescycle");
+  EXPECT_FALSE(project::RiderProject::open(path));
+  ASSERT_TRUE(project::RiderProject::create(path, "Ann Smith"));
+  EXPECT_FALSE(project::RiderProject::create(path, "Ann Smith")) << "refuses an existing file";
+  const std::string folder = fs::path(path).parent_path().string();
+  EXPECT_EQ(fs::path(project::newProjectPath(folder, "Ann Smith")).filename(),
+            "Ann_Smith.fescycle");
+}
+
+}  // namespace
