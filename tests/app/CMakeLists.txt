@@ -33,6 +33,14 @@ target_compile_definitions(test_headless PRIVATE
 add_dependencies(test_headless fescycle)
 gtest_discover_tests(test_headless DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
+# `fescycle --headless` killed mid-run (FESCYCLE_TEST_KILL_AT) and resumed from its project.
+add_executable(test_headless_resume test_headless_resume.cpp)
+target_link_libraries(test_headless_resume PRIVATE fescycle_engine fes_warnings
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_headless_resume PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
+add_dependencies(test_headless_resume fescycle)
+gtest_discover_tests(test_headless_resume DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 # `fescycle study sim-to-real` through the binary on a reduced budget.
 add_executable(test_sim_to_real_study test_sim_to_real_study.cpp)
 target_link_libraries(test_sim_to_real_study PRIVATE fes_warnings nlohmann_json::nlohmann_json
