@@ -1,8 +1,12 @@
 // fescycle: command-line entry point. Wiring only: every command drives the engine.
+//   fescycle [--gui] [--projects DIR] [--test-budget] [--seed N] [--screenshots DIR]
+//       the setup wizard (ui/wizard/); without --gui only when a display exists,
+//       otherwise no arguments run --headless as before
 //   fescycle --headless [--setup FILE] [--cyclist PROFILE|SEED] [--out DIR] ...
 //       the whole method without a display (see --help)
 //   fescycle simulate --setup FILE --pattern FILE --seconds T [--start-deg A] [--json]
 //   fescycle train --setup FILE [--muscles 2|3] [--seed N] [--beta B] --out DIR
+#include <QApplication>
 #include <QCoreApplication>
 #include <QStringList>
 #include <iostream>
@@ -15,8 +19,20 @@
 #include "simulate_command.h"
 #include "study_command.h"
 #include "train_command.h"
+#include "wizard/gui_main.h"
 
 int main(int argc, char** argv) {
+  {
+    // the wizard: `--gui`, or no command-line arguments (GUI options aside) on a display
+    QStringList raw;
+    for (int i = 0; i < argc; ++i) raw << QString::fromLocal8Bit(argv[i]);
+    if (fes::ui::wantsGui(raw) && !raw.contains("--help") && !raw.contains("-h")) {
+      QApplication app(argc, argv);
+      QCoreApplication::setApplicationName("fescycle");
+      QCoreApplication::setApplicationVersion(FES_VERSION);
+      return fes::ui::runWizard(QCoreApplication::arguments());
+    }
+  }
   // the headless job renders PNG plots, which needs a (offscreen) QGuiApplication; the
   // other commands stay plain QCoreApplications
   bool headless = argc == 1;
@@ -36,7 +52,10 @@ int main(int argc, char** argv) {
   }
   if (args.contains("--help") || args.contains("-h")) {
     std::cout
-        << "usage: fescycle [--headless [--setup FILE] [--muscles 2|3] [--seed N] "
+        << "usage: fescycle [--gui] [--projects DIR] [--test-budget] [--seed N] "
+           "[--screenshots DIR]\n"
+           "       (the setup wizard; the default when a display exists)\n"
+           "       fescycle [--headless [--setup FILE] [--muscles 2|3] [--seed N] "
            "[--beta B] [--finetune-beta B] [--cyclist PROFILE|SEED] [--out DIR] [--emg FILE.csv] "
            "[--assisted-start] [--max-episodes N] [--finetune-steps N] [--cql-weight W] "
            "[--return-steps M] [--evaluation-seconds S] [--no-png]]\n"
@@ -54,7 +73,8 @@ int main(int argc, char** argv) {
     return fes::app::kExitOk;
   }
   if (args.contains("--headless") || args.size() == 1) {
-    // no GUI is built yet: without arguments the main job runs headless too
+    // without a display (or with QT_QPA_PLATFORM=offscreen and no --gui) no arguments
+    // run the main job headless, as before the wizard
     return fes::app::runHeadlessCommand(args);
   }
   std::cerr << "fescycle: unknown command '" << args.at(1).toStdString() << "' (try --help)\n";

@@ -1,0 +1,231 @@
+#include "wizard/sessions_page.h"
+
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "wizard/pattern_text.h"
+
+namespace fes::ui {
+
+SessionsPage::SessionsPage(WizardState& state, QWidget* parent) : WizardPage(state, parent) {
+  setTitle(tr("Ten short sessions"));
+  setSubTitle(
+      tr("Ride ten 10-second sessions, each with a slightly different pattern. What "
+         "your legs do in them teaches the computer how your muscles really respond."));
+  auto* layout = new QHBoxLayout(this);
+  auto* left = new QVBoxLayout();
+  table_ = new QTableWidget(10, 3, this);
+  table_->setHorizontalHeaderLabels({tr("Pattern change"), tr("Mean"), tr("Status")});
+  table_->verticalHeader()->setDefaultSectionSize(30);
+  table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
+  table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setSelectionMode(QAbstractItemView::NoSelection);
+  table_->setFocusPolicy(Qt::NoFocus);
+  table_->setAccessibleName(tr("Sessions"));
+  left->addWidget(table_, 1);
+  start_ = new QPushButton(tr("&Start session 1"), this);
+  start_->setAccessibleName(tr("Start the next session"));
+  start_->setMinimumHeight(56);
+  QFont big = start_->font();
+  big.setPointSizeF(big.pointSizeF() * 1.25);
+  big.setBold(true);
+  start_->setFont(big);
+  left->addWidget(start_);
+  rest_ = makeText({}, this);
+  rest_->setAccessibleName(tr("Rest countdown"));
+  left->addWidget(rest_);
+  fast_ =
+      new QCheckBox(tr("&Fast rehearsal (virtual cyclist only: no waiting for the clock)"), this);
+  fast_->setAccessibleName(tr("Fast rehearsal"));
+  left->addWidget(fast_);
+  status_ = makeText({}, this);
+  status_->setAccessibleName(tr("Session status"));
+  left->addWidget(status_);
+  auto* right = new QVBoxLayout();
+  dial_ = new PatternDialWidget(this);
+  dial_->setAccessibleName(tr("This session's pattern, with the crank's position"));
+  chart_ = new CadenceChart(this);
+  chart_->setAccessibleName(tr("Cadence during the session"));
+  right->addWidget(dial_, 3);
+  right->addWidget(chart_, 2);
+  layout->addLayout(left, 2);
+  layout->addLayout(right, 3);
+  applyControlSizes(this);
+
+  rest_timer_.setInterval(1000);
+  connect(&rest_timer_, &QTimer::timeout, this, &SessionsPage::tickRest);
+  connect(start_, &QPushButton::clicked, this, &SessionsPage::start);
+  connect(fast_, &QCheckBox::toggled, this, [this](bool fast) {
+    if (auto rig = state_.rig()) rig->setRealTime(!fast && rig->isVirtual());
+    if (auto choice = state_.rigChoice(); choice && choice->real_time == fast) {
+      choice->real_time = !fast;
+      QString ignored;
+      if (!state_.busy()) state_.setRigChoice(*choice, &ignored);
+    }
+  });
+  connect(state_.worker(), &StageWorker::ride, this, [this](double t, double rpm, double angle) {
+    if (riding_ == 0 || !state_.busy()) return;
+    dial_->setCrankMarker(angle);
+    if (trace_ >= 0) chart_->addPoint(trace_, t, rpm);
+  });
+  connect(
+      &state_, &WizardState::workFinished, this,
+      [this](WorkKind kind, bool ok, bool cancelled, const QString& message) {
+        if (kind != WorkKind::session) return;
+        const int ridden = riding_;
+        riding_ = 0;
+        dial_->setCrankMarker(std::nullopt);
+        last_failed_ = !ok || cancelled;
+        if (!ok) {
+          status_->setText(tr("Session %1 did not complete: %2. Nothing of it was kept; "
+                              "release the emergency stop if it is engaged, then ride it "
+                              "again.")
+                               .arg(ridden)
+                               .arg(message));
+        } else if (cancelled) {
+          status_->setText(tr("Session %1 was stopped. Nothing of it was kept; ride it "
+                              "again when ready.")
+                               .arg(ridden));
+        } else {
+          status_->setText(QString::fromStdString(message.toStdString()));
+          const project::NextStage next = state_.next();
+          if (next.stage == project::StageId::session && state_.rig() && state_.rig()->realTime()) {
+            rest_left_ = static_cast<int>(
+                std::lround(plan_[static_cast<size_t>(next.session_ordinal - 1)].rest_before_s));
+            if (rest_left_ > 0) rest_timer_.start();
+          }
+        }
+        refresh();
+        if (ok && !cancelled) showSession(ridden);
+        emit completeChanged();
+      });
+  connect(&state_, &WizardState::emergencyStopChanged, this, [this] { refresh(); });
+}
+
+void SessionsPage::initializePage() {
+  const pipeline::PipelineResult r = state_.result();
+  const auto settings = state_.settings();
+  plan_.clear();
+  if (settings && !r.model_based.muscles.empty()) {
+    auto plan = session::planSessions(r.model_based, settings->options.plan);
+    if (plan) plan_ = std::move(plan).value();
+  }
+  table_->setRowCount(static_cast<int>(plan_.size()));
+  if (auto rig = state_.rig()) fast_->setChecked(!rig->realTime());
+  rest_left_ = 0;
+  refresh();
+  const project::NextStage next = state_.next();
+  showSession(next.stage == project::StageId::session ? next.session_ordinal
+                                                      : static_cast<int>(r.sessions.size()));
+  start_->setFocus();
+}
+
+void SessionsPage::cleanupPage() { rest_timer_.stop(); }
+
+void SessionsPage::refresh() {
+  const pipeline::PipelineResult r = state_.result();
+  const project::NextStage next = state_.next();
+  for (int row = 0; row < static_cast<int>(plan_.size()); ++row) {
+    const auto& planned = plan_[static_cast<size_t>(row)];
+    const int ordinal = planned.ordinal;
+    QString mean, status;
+    if (row < static_cast<int>(r.sessions.size())) {
+      mean = tr("%1 RPM").arg(r.sessions[static_cast<size_t>(row)].mean_rpm, 0, 'f', 1);
+      status = tr("done");
+    } else if (ordinal == riding_) {
+      status = tr("riding");
+    } else if (next.stage == project::StageId::session && ordinal == next.session_ordinal) {
+      status = last_failed_ ? tr("ride again") : tr("next");
+    }
+    table_->setVerticalHeaderItem(row, new QTableWidgetItem(QString::number(ordinal)));
+    table_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(planned.adjustment.name)));
+    table_->setItem(row, 1, new QTableWidgetItem(mean));
+    table_->setItem(row, 2, new QTableWidgetItem(status));
+  }
+  const bool at_session = next.stage == project::StageId::session;
+  const bool can_start = at_session && !state_.busy() && rest_left_ <= 0 && state_.rig() &&
+                         !state_.emergencyStopLatched() && !plan_.empty();
+  start_->setEnabled(can_start);
+  if (at_session) {
+    start_->setText(
+        last_failed_ ? tr("&Ride session %1 again").arg(next.session_ordinal)
+                     : tr("&Start session %1 of %2").arg(next.session_ordinal).arg(plan_.size()));
+  } else {
+    start_->setText(tr("All sessions done"));
+  }
+  if (!state_.rig()) {
+    status_->setText(tr("Choose the rig first (previous page)."));
+  } else if (state_.emergencyStopLatched()) {
+    status_->setText(tr("The emergency stop is engaged. Release it when the rider is safe."));
+  }
+  if (rest_left_ > 0) {
+    rest_->setText(tr("Rest: %1 s until the next session (the muscles recover).").arg(rest_left_));
+  } else {
+    rest_->setText(at_session ? tr("Ready when you are.") : QString());
+  }
+}
+
+void SessionsPage::skipRest() {
+  rest_left_ = 0;
+  rest_timer_.stop();
+  refresh();
+}
+
+void SessionsPage::tickRest() {
+  if (--rest_left_ <= 0) {
+    rest_left_ = 0;
+    rest_timer_.stop();
+  }
+  refresh();
+}
+
+void SessionsPage::showSession(int ordinal) {
+  if (ordinal < 1 || ordinal > static_cast<int>(plan_.size())) return;
+  const auto& planned = plan_[static_cast<size_t>(ordinal - 1)];
+  dial_->setPatterns({dialPattern(
+      tr("session %1: %2").arg(ordinal).arg(QString::fromStdString(planned.adjustment.name)),
+      planned.pattern)});
+  const pipeline::PipelineResult r = state_.result();
+  chart_->clear();
+  chart_->setTimeRange(planned.seconds);
+  trace_ = -1;
+  if (ordinal <= static_cast<int>(r.sessions.size())) {
+    const auto& done = r.sessions[static_cast<size_t>(ordinal - 1)];
+    const int trace = chart_->addTrace(tr("session %1").arg(ordinal));
+    for (const auto& s : done.recording.samples) chart_->addPoint(trace, s.time_s, s.cadence_rpm);
+    status_->setText(tr("Session %1: mean %2 RPM over its second half.")
+                         .arg(ordinal)
+                         .arg(done.mean_rpm, 0, 'f', 1));
+  }
+}
+
+void SessionsPage::start() {
+  const project::NextStage next = state_.next();
+  if (next.stage != project::StageId::session || !state_.rig() || state_.busy()) return;
+  if (state_.emergencyStopLatched()) return;  // never start with a latched stop
+  const int ordinal = next.session_ordinal;
+  showSession(ordinal);
+  trace_ = chart_->addTrace(tr("session %1").arg(ordinal));
+  riding_ = ordinal;
+  last_failed_ = false;
+  status_->setText(
+      tr("Session %1 running. EMERGENCY STOP: the red button, Space or Esc.").arg(ordinal));
+  const auto run = *state_.run();
+  auto rig = state_.rig();
+  state_.runOnWorker(WorkKind::session, [run, rig](StageWorker& w) { w.runSession(run, rig); });
+  refresh();
+  emit completeChanged();
+}
+
+bool SessionsPage::isComplete() const {
+  if (state_.busy()) return false;
+  const auto stage = state_.next().stage;
+  return stage == project::StageId::finetuning || stage == project::StageId::evaluation ||
+         stage == project::StageId::done;
+}
+
+}  // namespace fes::ui

@@ -1,0 +1,124 @@
+#include "wizard/stage_worker.h"
+
+#include <algorithm>
+
+namespace fes::ui {
+namespace {
+
+constexpr auto kSignalInterval = std::chrono::milliseconds(20);
+
+}  // namespace
+
+void StageWorker::openProject(const QString& path) {
+  project_.reset();
+  // a failure leaves no project: the next task reports it (ready())
+  auto opened = project::RiderProject::open(path.toStdString());
+  if (opened) project_.emplace(std::move(opened).value());
+}
+
+project::StageContext StageWorker::context() {
+  cancel_.store(false);
+  project::StageContext c;
+  c.cancel = &cancel_;
+  c.progress = [this](double fraction, const std::string& message) {
+    const auto now = std::chrono::steady_clock::now();
+    if (fraction < 1.0 && now - last_progress_ < kSignalInterval) return;
+    last_progress_ = now;
+    emit progress(fraction, QString::fromStdString(message));
+  };
+  c.episode = [this](int e, int n, double ret, double best) { emit episode(e, n, ret, best); };
+  c.ride = [this](double t, double rpm, double angle) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ride_ < kSignalInterval) return;
+    last_ride_ = now;
+    emit ride(t, rpm, angle);
+  };
+  return c;
+}
+
+bool StageWorker::ready(WorkKind kind) {
+  if (project_) return true;
+  emit finished(kind, false, false, tr("No rider project is open."));
+  return false;
+}
+
+void StageWorker::finish(WorkKind kind, const Result<project::StageOutcome>& outcome) {
+  if (!outcome) {
+    emit finished(kind, false, false, QString::fromStdString(outcome.error()));
+    return;
+  }
+  emit finished(kind, true, outcome->cancelled, QString::fromStdString(outcome->summary));
+}
+
+void StageWorker::runModel(store::RowId run) {
+  if (!ready(WorkKind::model)) return;
+  finish(WorkKind::model, project::modelStage(*project_, run));
+}
+
+void StageWorker::runTraining(store::RowId run) {
+  if (!ready(WorkKind::training)) return;
+  finish(WorkKind::training, project::trainingStage(*project_, run, context()));
+}
+
+void StageWorker::runSession(store::RowId run, std::shared_ptr<WizardRig> rig) {
+  if (!ready(WorkKind::session)) return;
+  finish(WorkKind::session, project::sessionStage(*project_, run, *rig, context()));
+}
+
+void StageWorker::runFineTune(store::RowId run) {
+  if (!ready(WorkKind::finetuning)) return;
+  finish(WorkKind::finetuning, project::fineTuneStage(*project_, run, context()));
+}
+
+void StageWorker::runEvaluation(store::RowId run, std::shared_ptr<WizardRig> rig) {
+  if (!ready(WorkKind::evaluation)) return;
+  finish(WorkKind::evaluation, project::evaluationStage(*project_, run, *rig, context()));
+}
+
+void StageWorker::runTestRamp(std::shared_ptr<WizardRig> rig, int channel, double current_mA,
+                              double pulse_width_us, double frequency_Hz, double seconds,
+                              double rest_s) {
+  project::StageContext c = context();
+  if (rig->safety().latched()) {
+    emit finished(WorkKind::test_ramp, false, false,
+                  tr("The emergency stop is engaged; release it first."));
+    return;
+  }
+  rig->prepareSession(0.0);
+  session::RigPorts ports = rig->ports();
+  const double period = 0.025;
+  bool refused = false;
+  double peak_rpm = 0.0;
+  for (double t = 0.0; t <= seconds + 1e-9 && !cancel_.load(); t += period) {
+    session::StimulationCommand command;
+    command.frequency_Hz = frequency_Hz;
+    command.channels[static_cast<size_t>(channel)] = {current_mA * std::min(1.0, t / seconds),
+                                                      pulse_width_us};
+    if (!ports.stimulator->send(command)) {
+      refused = true;
+      break;
+    }
+    ports.clock->waitUntil(t + period);
+    if (const auto reading = ports.sensor->latest()) {
+      peak_rpm = std::max(peak_rpm, std::abs(reading->cadence_rpm));
+      c.ride(reading->time_s, reading->cadence_rpm, reading->crank_angle_deg);
+    }
+    c.progress(std::min(1.0, t / seconds), {});
+  }
+  ports.stimulator->stopAll();
+  const std::string reason = rig->safety().stopReason();
+  rig->rest(rest_s);
+  if (refused) {
+    emit finished(WorkKind::test_ramp, false, false,
+                  tr("Stopped by the safety layer: %1").arg(QString::fromStdString(reason)));
+    return;
+  }
+  emit finished(WorkKind::test_ramp, true, cancel_.load(),
+                tr("Ramp done: the crank moved at up to %1 RPM.").arg(peak_rpm, 0, 'f', 1));
+}
+
+void StageWorker::releaseEmergencyStop(std::shared_ptr<WizardRig> rig) {
+  if (rig) rig->safety().reset();
+}
+
+}  // namespace fes::ui

@@ -1,0 +1,68 @@
+#pragma once
+// The wizard's one worker: every long piece of work (model, training, sessions,
+// fine-tuning, evaluation, a test ramp) runs here, on one QThread, with the worker's own
+// RiderProject connection. Progress reaches the GUI through queued signals (the engine's
+// callbacks fire on this thread); the GUI cancels by setting cancelFlag(), the engine's
+// atomic flag, directly. Ride callbacks are thinned to one signal per 20 ms of wall time so
+// a fast rehearsal cannot flood the GUI's event queue.
+#include <QObject>
+#include <QString>
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "project/rider_project.h"
+#include "project/stages.h"
+#include "session/rig_ports.h"
+#include "wizard/wizard_rig.h"
+
+namespace fes::ui {
+
+enum class WorkKind { model, training, session, finetuning, evaluation, test_ramp };
+
+class StageWorker : public QObject {
+  Q_OBJECT
+ public:
+  explicit StageWorker(QObject* parent = nullptr) : QObject(parent) {}
+
+  // GUI thread: the engine's cancel flag; cleared by the worker when a task starts.
+  std::atomic<bool>& cancelFlag() { return cancel_; }
+
+  // These run on the worker's thread (call them through QMetaObject::invokeMethod with a
+  // functor, queued). Each ends with finished().
+  void openProject(const QString& path);
+  void runModel(store::RowId run);
+  void runTraining(store::RowId run);
+  void runSession(store::RowId run, std::shared_ptr<WizardRig> rig);
+  void runFineTune(store::RowId run);
+  void runEvaluation(store::RowId run, std::shared_ptr<WizardRig> rig);
+  // Ramps one channel from 0 to `current_mA` over `seconds` through the safety layer with
+  // the rider at rest, then stops and lets the rider rest `rest_s`.
+  void runTestRamp(std::shared_ptr<WizardRig> rig, int channel, double current_mA,
+                   double pulse_width_us, double frequency_Hz, double seconds, double rest_s);
+  // Clears a latched emergency stop (the safety layer's reset belongs to the thread that
+  // sends, this one).
+  void releaseEmergencyStop(std::shared_ptr<WizardRig> rig);
+
+ signals:
+  void progress(double fraction, const QString& message);
+  void episode(int episode, int max_episodes, double episode_return, double best_test_return);
+  void ride(double time_s, double cadence_rpm, double crank_angle_deg);
+  // ok: the stage completed (or was cancelled: nothing committed); message: the error or
+  // the stage's one-line summary
+  void finished(fes::ui::WorkKind kind, bool ok, bool cancelled, const QString& message);
+
+ private:
+  project::StageContext context();
+  void finish(WorkKind kind, const Result<project::StageOutcome>& outcome);
+  bool ready(WorkKind kind);
+
+  std::optional<project::RiderProject> project_;
+  std::atomic<bool> cancel_{false};
+  std::chrono::steady_clock::time_point last_ride_{}, last_progress_{};
+};
+
+}  // namespace fes::ui
+
+Q_DECLARE_METATYPE(fes::ui::WorkKind)

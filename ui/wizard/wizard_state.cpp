@@ -1,0 +1,283 @@
+#include "wizard/wizard_state.h"
+
+#include <QDir>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <algorithm>
+#include <chrono>
+
+namespace fes::ui {
+namespace {
+
+// The rig choice lives beside the project file until the project can store it itself
+// (a run's rig and stimulation settings are fixed when the run starts, before the Rig
+// page; see ui/README.md).
+QString rigChoicePath(const std::string& project_path) {
+  return QString::fromStdString(project_path) + ".rig.json";
+}
+
+qint64 monotonicNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+std::string toJson(const RigChoice& choice) {
+  QJsonObject o;
+  o["backend"] = QString::fromStdString(choice.backend);
+  o["cyclist"] = QString::fromStdString(choice.cyclist);
+  QJsonArray currents;
+  for (double c : choice.stimulation.max_current_mA) currents.append(c);
+  o["max_current_mA"] = currents;
+  o["pulse_width_us"] = choice.stimulation.pulse_width_us;
+  o["frequency_Hz"] = choice.stimulation.frequency_Hz;
+  o["real_time"] = choice.real_time;
+  return QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString();
+}
+
+std::optional<RigChoice> rigChoiceFromJson(const std::string& text) {
+  const QJsonDocument doc = QJsonDocument::fromJson(QByteArray::fromStdString(text));
+  if (!doc.isObject()) return std::nullopt;
+  const QJsonObject o = doc.object();
+  RigChoice c;
+  c.backend = o["backend"].toString("virtual").toStdString();
+  c.cyclist = o["cyclist"].toString("typical").toStdString();
+  const QJsonArray currents = o["max_current_mA"].toArray();
+  if (currents.size() != session::kStimulationChannels) return std::nullopt;
+  for (int k = 0; k < session::kStimulationChannels; ++k) {
+    c.stimulation.max_current_mA[static_cast<size_t>(k)] = currents[k].toDouble();
+  }
+  c.stimulation.pulse_width_us = o["pulse_width_us"].toDouble(c.stimulation.pulse_width_us);
+  c.stimulation.frequency_Hz = o["frequency_Hz"].toDouble(c.stimulation.frequency_Hz);
+  c.real_time = o["real_time"].toBool(true);
+  return c;
+}
+
+WizardState::WizardState(WizardConfig options, QObject* parent)
+    : QObject(parent), options_(std::move(options)) {
+  qRegisterMetaType<fes::ui::WorkKind>("fes::ui::WorkKind");
+  worker_ = new StageWorker();
+  worker_->moveToThread(&thread_);
+  connect(&thread_, &QThread::finished, worker_, &QObject::deleteLater);
+  connect(
+      worker_, &StageWorker::finished, this,
+      [this](WorkKind kind, bool ok, bool cancelled, const QString& message) {
+        busy_.reset();
+        if (stimulating_) {
+          stimulating_ = false;
+          emit stimulatingChanged(false);
+        }
+        emit busyChanged(false);
+        emit workFinished(kind, ok, cancelled, message);
+        emit emergencyStopChanged(emergencyStopLatched());
+      },
+      Qt::QueuedConnection);
+  thread_.setObjectName("fescycle-worker");
+  thread_.start();
+  QDir().mkpath(options_.projects_dir);
+}
+
+WizardState::~WizardState() {
+  // a closed window must not leave a stage running: cancel, stop any stimulation, wait
+  worker_->cancelFlag().store(true);
+  if (rig_) rig_->safety().stopAll();
+  thread_.quit();
+  thread_.wait();
+}
+
+bool WizardState::createProject(const QString& rider_name, QString* error) {
+  const std::string name = rider_name.trimmed().toStdString();
+  if (name.empty()) {
+    *error = tr("Please type the rider's name.");
+    return false;
+  }
+  const std::string path = project::newProjectPath(options_.projects_dir.toStdString(), name);
+  auto created = project::RiderProject::create(path, name);
+  if (!created) {
+    *error = QString::fromStdString(created.error());
+    return false;
+  }
+  project_.emplace(std::move(created).value());
+  rig_choice_.reset();
+  rig_.reset();
+  QMetaObject::invokeMethod(worker_,
+                            [w = worker_, p = QString::fromStdString(path)] { w->openProject(p); });
+  emit projectChanged();
+  return true;
+}
+
+bool WizardState::openProject(const QString& path, QString* error) {
+  auto opened = project::RiderProject::open(path.toStdString());
+  if (!opened) {
+    *error = QString::fromStdString(opened.error());
+    return false;
+  }
+  project_.emplace(std::move(opened).value());
+  rig_.reset();
+  loadRigChoice();
+  QMetaObject::invokeMethod(worker_, [w = worker_, path] { w->openProject(path); });
+  emit projectChanged();
+  return true;
+}
+
+std::optional<store::RowId> WizardState::run() const {
+  if (!project_) return std::nullopt;
+  auto run = project_->currentRun();
+  if (!run) return std::nullopt;
+  return run.value();
+}
+
+bool WizardState::startRun(const Setup& setup, const project::RunSettings& settings,
+                           QString* error) {
+  auto run = project::measureStage(*project_, setup, settings);
+  if (!run) {
+    *error = QString::fromStdString(run.error());
+    return false;
+  }
+  rig_.reset();
+  rig_choice_.reset();
+  QFile::remove(rigChoicePath(project_->path()));
+  emit projectChanged();
+  return true;
+}
+
+project::NextStage WizardState::next() const {
+  const auto r = run();
+  if (!r) return {};
+  auto n = project::nextStage(*project_, *r);
+  return n ? n.value() : project::NextStage{};
+}
+
+std::optional<Setup> WizardState::setup() const {
+  const auto r = run();
+  if (!r) return std::nullopt;
+  auto s = project_->runSetup(*r);
+  if (!s) return std::nullopt;
+  return s.value();
+}
+
+std::optional<project::RunSettings> WizardState::settings() const {
+  const auto r = run();
+  if (!r) return std::nullopt;
+  auto s = project_->runSettings(*r);
+  if (!s) return std::nullopt;
+  return s.value();
+}
+
+pipeline::PipelineResult WizardState::result() const {
+  const auto r = run();
+  if (!r) return {};
+  auto loaded = project::loadRunResult(*project_, *r);
+  return loaded ? std::move(loaded).value() : pipeline::PipelineResult{};
+}
+
+QString WizardState::riderName() const {
+  if (!project_) return {};
+  auto name = project_->riderName();
+  return name ? QString::fromStdString(name.value()) : QString();
+}
+
+devices::SafetyLimits WizardState::limitsFor(const RigChoice& choice) {
+  devices::SafetyLimits limits;
+  for (size_t k = 0; k < limits.max_current_mA.size(); ++k) {
+    limits.max_current_mA[k] =
+        std::min(limits.max_current_mA[k], choice.stimulation.max_current_mA[k]);
+  }
+  limits.max_pulse_width_us =
+      std::min(limits.max_pulse_width_us, choice.stimulation.pulse_width_us);
+  return limits;
+}
+
+bool WizardState::buildRig(const RigChoice& choice, QString* error) {
+  const auto measured = setup();
+  if (!measured) {
+    *error = tr("There is no measured setup yet.");
+    return false;
+  }
+  if (choice.backend != "virtual") {
+    *error = tr("Real devices are not available in this version.");
+    return false;
+  }
+  auto rig =
+      PacedVirtualRig::create(*measured, choice.cyclist, choice.stimulation, limitsFor(choice));
+  if (!rig) {
+    *error = QString::fromStdString(rig.error());
+    return false;
+  }
+  rig.value()->setRealTime(choice.real_time && !options_.test_budget);
+  rig_ = std::move(rig).value();
+  return true;
+}
+
+bool WizardState::setRigChoice(const RigChoice& choice, QString* error) {
+  if (busy()) {
+    *error = tr("Wait until the current work has finished.");
+    return false;
+  }
+  // the same choice keeps the rig (and the virtual rider's fatigue): only the pace changes
+  if (rig_ && rig_choice_ && rig_choice_->backend == choice.backend &&
+      rig_choice_->cyclist == choice.cyclist &&
+      rig_choice_->stimulation.max_current_mA == choice.stimulation.max_current_mA &&
+      rig_choice_->stimulation.pulse_width_us == choice.stimulation.pulse_width_us &&
+      rig_choice_->stimulation.frequency_Hz == choice.stimulation.frequency_Hz) {
+    rig_->setRealTime(choice.real_time && !options_.test_budget);
+  } else if (!buildRig(choice, error)) {
+    return false;
+  }
+  rig_choice_ = choice;
+  QFile file(rigChoicePath(project_->path()));
+  if (file.open(QIODevice::WriteOnly | QIODevice::Truncate)) {
+    file.write(QByteArray::fromStdString(toJson(choice)));
+  }
+  return true;
+}
+
+void WizardState::loadRigChoice() {
+  rig_choice_.reset();
+  QFile file(rigChoicePath(project_->path()));
+  if (!file.open(QIODevice::ReadOnly)) return;
+  rig_choice_ = rigChoiceFromJson(file.readAll().toStdString());
+  QString ignored;
+  if (rig_choice_ && !buildRig(*rig_choice_, &ignored)) rig_choice_.reset();
+}
+
+bool WizardState::runOnWorker(WorkKind kind, std::function<void(StageWorker&)> task) {
+  if (busy_) return false;
+  busy_ = kind;
+  const bool stimulates =
+      kind == WorkKind::session || kind == WorkKind::evaluation || kind == WorkKind::test_ramp;
+  emit busyChanged(true);
+  if (stimulates) {
+    stimulating_ = true;
+    emit stimulatingChanged(true);
+  }
+  QMetaObject::invokeMethod(worker_, [w = worker_, task = std::move(task)] { task(*w); });
+  return true;
+}
+
+void WizardState::cancel() { worker_->cancelFlag().store(true); }
+
+void WizardState::emergencyStop() {
+  if (rig_) rig_->emergencyStop();
+  worker_->cancelFlag().store(true);
+  last_estop_ns_ = monotonicNs();
+  emit emergencyStopChanged(true);
+}
+
+bool WizardState::emergencyStopLatched() const {
+  return rig_ && rig_->safety().fault() == devices::SafetyFault::emergency_stop;
+}
+
+void WizardState::releaseEmergencyStop() {
+  if (!rig_ || busy_) return;
+  QMetaObject::invokeMethod(worker_, [w = worker_, rig = rig_, this] {
+    w->releaseEmergencyStop(rig);
+    QMetaObject::invokeMethod(this, [this] { emit emergencyStopChanged(emergencyStopLatched()); });
+  });
+}
+
+}  // namespace fes::ui

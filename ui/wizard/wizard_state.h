@@ -1,0 +1,106 @@
+#pragma once
+// What the wizard's pages share: the open rider project (the GUI thread's own connection;
+// the database is the truth, pages derive what to show from it), the worker thread, the
+// rig, and whether stimulation may be running (which arms the emergency stop keys).
+#include <QObject>
+#include <QString>
+#include <QThread>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include "pipeline/pipeline.h"
+#include "project/rider_project.h"
+#include "project/stages.h"
+#include "wizard/stage_worker.h"
+#include "wizard/wizard_config.h"
+#include "wizard/wizard_rig.h"
+
+namespace fes::ui {
+
+// The Rig page's choice, kept with the project as a note ("wizard rig: {json}") so a
+// resumed project rides on the same rig with the same limits.
+struct RigChoice {
+  std::string backend = "virtual";
+  std::string cyclist = "typical";  // profile or seed
+  session::StimulationSettings stimulation;
+  bool real_time = true;
+  bool operator==(const RigChoice&) const = default;
+};
+std::string toJson(const RigChoice& choice);
+std::optional<RigChoice> rigChoiceFromJson(const std::string& text);
+
+class WizardState : public QObject {
+  Q_OBJECT
+ public:
+  explicit WizardState(WizardConfig options, QObject* parent = nullptr);
+  ~WizardState() override;
+
+  const WizardConfig& options() const { return options_; }
+
+  // The project (GUI connection) and its newest run.
+  bool createProject(const QString& rider_name, QString* error);
+  bool openProject(const QString& path, QString* error);
+  [[nodiscard]] bool hasProject() const { return project_.has_value(); }
+  project::RiderProject& project() { return *project_; }
+  [[nodiscard]] std::optional<store::RowId> run() const;
+  // measureStage: stores the setup and starts the run the other stages work on.
+  bool startRun(const Setup& setup, const project::RunSettings& settings, QString* error);
+  [[nodiscard]] project::NextStage next() const;  // measure when there is no run
+  [[nodiscard]] std::optional<Setup> setup() const;
+  [[nodiscard]] std::optional<project::RunSettings> settings() const;
+  // loadRunResult of the current run (empty result without a run)
+  [[nodiscard]] pipeline::PipelineResult result() const;
+  [[nodiscard]] QString riderName() const;
+
+  // The rig: chosen on the Rig page, kept as a note, rebuilt on resume.
+  [[nodiscard]] std::optional<RigChoice> rigChoice() const { return rig_choice_; }
+  bool setRigChoice(const RigChoice& choice, QString* error);
+  std::shared_ptr<WizardRig> rig() const { return rig_; }
+  // The limits the safety layer enforces for a choice: the device's, with each channel's
+  // current capped at the maximum the user set for it.
+  static devices::SafetyLimits limitsFor(const RigChoice& choice);
+
+  // The worker: run `task` on its thread. False when it is busy.
+  bool runOnWorker(WorkKind kind, std::function<void(StageWorker&)> task);
+  [[nodiscard]] bool busy() const { return busy_.has_value(); }
+  [[nodiscard]] std::optional<WorkKind> busyWith() const { return busy_; }
+  StageWorker* worker() { return worker_; }
+  void cancel();
+
+  // Stimulation may be running (session, evaluation, test ramp): the emergency stop's
+  // keys are armed and no page may be left.
+  [[nodiscard]] bool stimulating() const { return stimulating_; }
+  // GUI thread, direct: the rig's safety layer latches and stops every channel now.
+  void emergencyStop();
+  [[nodiscard]] bool emergencyStopLatched() const;
+  void releaseEmergencyStop();
+
+  // std::chrono::steady_clock time (ns since its epoch) when the last emergencyStop() had
+  // stopped the rig, for the tests.
+  [[nodiscard]] qint64 lastEmergencyStopNs() const { return last_estop_ns_; }
+
+ signals:
+  void busyChanged(bool busy);
+  void stimulatingChanged(bool stimulating);
+  void emergencyStopChanged(bool latched);
+  void projectChanged();
+  // relayed from the worker (queued)
+  void workFinished(fes::ui::WorkKind kind, bool ok, bool cancelled, const QString& message);
+
+ private:
+  void loadRigChoice();
+  bool buildRig(const RigChoice& choice, QString* error);
+
+  WizardConfig options_;
+  std::optional<project::RiderProject> project_;
+  std::optional<RigChoice> rig_choice_;
+  std::shared_ptr<WizardRig> rig_;
+  QThread thread_;
+  StageWorker* worker_ = nullptr;
+  std::optional<WorkKind> busy_;
+  bool stimulating_ = false;
+  qint64 last_estop_ns_ = 0;
+};
+
+}  // namespace fes::ui
