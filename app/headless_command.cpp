@@ -167,27 +167,7 @@ Result<double> runStages(project::RiderProject& p, store::RowId run, session::Se
       bar.update(fraction, message, fraction > 0.02 ? elapsed / fraction * (1.0 - fraction) : -1.0);
     };
     kill_hook.arm(&context, next.value());
-    Result<project::StageOutcome> outcome = Error{"no stage"};
-    switch (next->stage) {
-      case project::StageId::model:
-        outcome = project::modelStage(p, run);
-        break;
-      case project::StageId::training:
-        outcome = project::trainingStage(p, run, context);
-        break;
-      case project::StageId::session:
-        outcome = project::sessionStage(p, run, rig, context);
-        break;
-      case project::StageId::finetuning:
-        outcome = project::fineTuneStage(p, run, context);
-        break;
-      case project::StageId::evaluation:
-        outcome = project::evaluationStage(p, run, rig, context);
-        break;
-      case project::StageId::measure:
-      case project::StageId::done:
-        return Error{p.path() + ": run " + std::to_string(run) + " has no setup stage"};
-    }
+    const auto outcome = project::runNextStage(p, run, rig, context);
     if (!outcome) {
       bar.finish("failed");
       return Error{outcome.error()};

@@ -167,4 +167,27 @@ Result<StageOutcome> fineTuneStage(RiderProject& project, store::RowId run,
   return completedOutcome(project, run, {StageId::finetuning, 0}, summary);
 }
 
+Result<StageOutcome> runNextStage(RiderProject& project, store::RowId run, session::SessionRig& rig,
+                                  const StageContext& context) {
+  auto next = nextStage(project, run);
+  if (!next) return Error{next.error()};
+  switch (next->stage) {
+    case StageId::model:
+      return modelStage(project, run);
+    case StageId::training:
+      return trainingStage(project, run, context);
+    case StageId::session:
+      return sessionStage(project, run, rig, context);
+    case StageId::finetuning:
+      return fineTuneStage(project, run, context);
+    case StageId::evaluation:
+      return evaluationStage(project, run, rig, context);
+    case StageId::measure:
+    case StageId::done:
+      break;
+  }
+  return Error{project.path() + ": pipeline run " + std::to_string(run) + " has no next stage to " +
+               "run (it is " + toString(next->stage) + ")"};
+}
+
 }  // namespace fes::project

@@ -68,6 +68,13 @@ struct StageOutcome {
                                                    session::SessionRig& rig,
                                                    const StageContext& context);
 
+// The run's next stage (nextStage), whichever it is: what `--headless` loops over. The rig
+// is used by the session and evaluation stages only. Errors: the run is done, or its next
+// stage is measure (a run always has its setup: startRun records it).
+[[nodiscard]] Result<StageOutcome> runNextStage(RiderProject& project, store::RowId run,
+                                                session::SessionRig& rig,
+                                                const StageContext& context);
+
 // The run as a PipelineResult, read back from the database (what the report files are
 // regenerated from). Parts of stages not yet done are empty.
 [[nodiscard]] Result<pipeline::PipelineResult> loadRunResult(const RiderProject& project,
