@@ -6,6 +6,7 @@
 // nothing; a second run accumulates beside the first. Reduced budget: 10 SAC episodes of
 // one learner, 4 sessions, 10 CQL steps, 5-s evaluations.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -73,6 +74,26 @@ nlohmann::json reportOf(const pipeline::PipelineResult& r) {
   j.erase("timings_s");
   j["finetune"].erase("wall_s");
   return j;
+}
+
+// SQL on the project file through a connection of its own (as another program would)
+void rawExecute(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* message = nullptr;
+  EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message), SQLITE_OK)
+      << (message ? message : "");
+  sqlite3_free(message);
+  sqlite3_close(db);
+}
+
+std::int64_t rowsOfRun(const store::Store& db) {
+  std::int64_t n = 0;
+  for (const char* table : {"patterns", "sessions", "session_samples", "transitions",
+                            "rig_snapshots", "stage_completions"}) {
+    n += db.countRows(table).value();
+  }
+  return n;
 }
 
 bool sameBits(double a, double b) {
@@ -180,6 +201,20 @@ class RiderProjectStages : public ::testing::Test {
     ASSERT_TRUE(reopened) << reopened.error();
     p = std::make_unique<project::RiderProject>(std::move(reopened).value());
     rig = newRig();
+    // session 3: a first attempt whose last write fails (a trigger refuses the rig
+    // snapshot, after the session, its samples and transitions were written) stores nothing
+    {
+      rawExecute(s.path,
+                 "CREATE TRIGGER refuse BEFORE INSERT ON rig_snapshots "
+                 "BEGIN SELECT RAISE(ABORT, 'refused by the test'); END;");
+      s.rows_before_failure = rowsOfRun(p->store());
+      auto failed = project::sessionStage(*p, s.run, *rig, context);
+      ASSERT_FALSE(failed);
+      s.failure = failed.error();
+      s.rows_after_failure = rowsOfRun(p->store());
+      rawExecute(s.path, "DROP TRIGGER refuse;");
+      record();
+    }
     for (int k = 3; k <= 4; ++k) {
       auto outcome = project::sessionStage(*p, s.run, *rig, context);
       ASSERT_TRUE(outcome) << outcome.error();
@@ -206,6 +241,8 @@ class RiderProjectStages : public ::testing::Test {
     std::vector<NextStage> sequence;
     project::StageOutcome cancelled_outcome;
     std::int64_t rows_before_cancel = 0, rows_after_cancel = 0;
+    std::int64_t rows_before_failure = 0, rows_after_failure = 0;
+    std::string failure;
     std::vector<std::string> session_summaries;
     std::string refused_session, refused_model;
     std::unique_ptr<project::RiderProject> project;
@@ -216,11 +253,11 @@ RiderProjectStages::State* RiderProjectStages::state_ = nullptr;
 
 TEST_F(RiderProjectStages, NextStageWalksTheMethodInOrder) {
   ASSERT_TRUE(state_->project);
-  const std::vector<NextStage> expected = {{StageId::model, 0},      {StageId::training, 0},
-                                           {StageId::session, 1},    {StageId::session, 2},
-                                           {StageId::session, 2},    {StageId::session, 3},
-                                           {StageId::session, 4},    {StageId::finetuning, 0},
-                                           {StageId::evaluation, 0}, {StageId::done, 0}};
+  const std::vector<NextStage> expected = {
+      {StageId::model, 0},      {StageId::training, 0}, {StageId::session, 1},
+      {StageId::session, 2},    {StageId::session, 2},  {StageId::session, 3},
+      {StageId::session, 3},    {StageId::session, 4},  {StageId::finetuning, 0},
+      {StageId::evaluation, 0}, {StageId::done, 0}};
   ASSERT_EQ(state_->sequence.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(state_->sequence[i], expected[i])
@@ -237,6 +274,13 @@ TEST_F(RiderProjectStages, ACancelledSessionCommitsNothing) {
   EXPECT_TRUE(state_->cancelled_outcome.cancelled);
   EXPECT_EQ(state_->cancelled_outcome.next, (NextStage{StageId::session, 2}));
   EXPECT_EQ(state_->rows_after_cancel, state_->rows_before_cancel);
+}
+
+TEST_F(RiderProjectStages, AStageFailingAtItsLastWriteCommitsNothing) {
+  ASSERT_TRUE(state_->project);
+  EXPECT_NE(state_->failure.find("refused by the test"), std::string::npos) << state_->failure;
+  EXPECT_NE(state_->failure.find("rig snapshot"), std::string::npos) << state_->failure;
+  EXPECT_EQ(state_->rows_after_failure, state_->rows_before_failure);
 }
 
 TEST_F(RiderProjectStages, AFinishedStageIsRefused) {
