@@ -131,7 +131,7 @@ OpenResult openHeadlessRun(const std::string& out_dir, const Setup& setup,
       }
     }
     auto run = project::measureStage(p, setup, settings);
-    if (!run) return OpenError{run.error(), true};
+    if (!run) return OpenError{run.error(), false};
     HeadlessRun chosen{std::move(p), run.value(), ""};
     chosen.how =
         "new run " + std::to_string(run.value()) + " in " + path + " (earlier runs are kept)";
@@ -143,7 +143,7 @@ OpenResult openHeadlessRun(const std::string& out_dir, const Setup& setup,
   if (!created) return OpenError{created.error(), false};
   project::RiderProject p = std::move(created).value();
   auto run = project::measureStage(p, setup, settings);
-  if (!run) return OpenError{run.error(), true};
+  if (!run) return OpenError{run.error(), false};
   HeadlessRun chosen{std::move(p), run.value(), ""};
   chosen.how = "new project " + path + ", run " + std::to_string(run.value());
   return chosen;
