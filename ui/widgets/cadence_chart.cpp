@@ -19,8 +19,8 @@ CadenceChart::CadenceChart(QWidget* parent) : QWidget(parent) {
   c->setTitle(tr("Cadence"));
   x_ = new QValueAxis(c);
   y_ = new QValueAxis(c);
-  x_->setLabelFormat(QStringLiteral("%.3g"));
-  y_->setLabelFormat(QStringLiteral("%.3g"));
+  x_->setLabelFormat(QStringLiteral("%g"));
+  y_->setLabelFormat(QStringLiteral("%g"));
   c->addAxis(x_, Qt::AlignBottom);
   c->addAxis(y_, Qt::AlignLeft);
   styleAxis(x_, tr("time (s)"), palette());
@@ -41,8 +41,8 @@ void CadenceChart::clear() {
   traces_.clear();
   x_range_ = GrowingRange(0.0, time_range_s_);
   y_range_.reset();
-  x_->setRange(x_range_.lo(), x_range_.hi());
-  y_->setRange(y_range_.lo(), y_range_.hi());
+  setAxisRange(x_, x_range_.lo(), x_range_.hi());
+  setAxisRange(y_, y_range_.lo(), y_range_.hi());
 }
 
 int CadenceChart::addTrace(const QString& name) {
@@ -61,8 +61,8 @@ void CadenceChart::addPoint(int trace, double time_s, double cadence_rpm) {
   if (trace < 0 || trace >= traceCount()) return;
   if (!std::isfinite(time_s) || !std::isfinite(cadence_rpm)) return;
   buffer_.append(traces_[static_cast<size_t>(trace)], {time_s, cadence_rpm});
-  if (x_range_.include(time_s)) x_->setRange(x_range_.lo(), x_range_.hi());
-  if (y_range_.include(cadence_rpm)) y_->setRange(y_range_.lo(), y_range_.hi());
+  if (x_range_.include(time_s)) setAxisRange(x_, x_range_.lo(), x_range_.hi());
+  if (y_range_.include(cadence_rpm)) setAxisRange(y_, y_range_.lo(), y_range_.hi());
 }
 
 void CadenceChart::setTimeRange(double seconds) {
@@ -73,7 +73,7 @@ void CadenceChart::setTimeRange(double seconds) {
   for (QLineSeries* s : traces_) {
     for (const QPointF& p : s->points()) x_range_.include(p.x());
   }
-  x_->setRange(x_range_.lo(), x_range_.hi());
+  setAxisRange(x_, x_range_.lo(), x_range_.hi());
 }
 
 int CadenceChart::traceCount() const { return static_cast<int>(traces_.size()); }

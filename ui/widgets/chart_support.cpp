@@ -8,18 +8,30 @@
 #include <QXYSeries>
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "widgets/widget_style.h"
 
 namespace fes::ui {
 
-double niceCeil(double value) {
+double niceCeil(double value, bool fine) {
   if (!(value > 0.0) || !std::isfinite(value)) return 1.0;
   const double magnitude = std::pow(10.0, std::floor(std::log10(value)));
-  for (const double step : {1.0, 2.0, 2.5, 5.0, 10.0}) {
+  static constexpr double kCoarse[] = {1.0, 2.0, 2.5, 5.0, 10.0};
+  static constexpr double kFine[] = {1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0};
+  for (const double step :
+       fine ? std::span<const double>(kFine) : std::span<const double>(kCoarse)) {
     if (step * magnitude >= value * (1.0 - 1e-12)) return step * magnitude;
   }
   return 10.0 * magnitude;
+}
+
+void setAxisRange(QValueAxis* axis, double lo, double hi) {
+  if (!(hi > lo)) hi = lo + 1.0;
+  axis->setRange(lo, hi);
+  axis->setTickType(QValueAxis::TicksDynamic);
+  axis->setTickAnchor(0.0);
+  axis->setTickInterval(niceCeil((hi - lo) / 7.0));
 }
 
 bool GrowingRange::include(double value) {
@@ -27,11 +39,11 @@ bool GrowingRange::include(double value) {
   bool grew = false;
   // 10 % headroom beyond the new extreme, rounded to a nice span
   if (value > hi_) {
-    hi_ = lo_ + niceCeil((value - lo_) * 1.1);
+    hi_ = lo_ + niceCeil((value - lo_) * 1.1, true);
     grew = true;
   }
   if (value < lo_) {
-    lo_ = hi_ - niceCeil((hi_ - value) * 1.1);
+    lo_ = hi_ - niceCeil((hi_ - value) * 1.1, true);
     grew = true;
   }
   return grew;

@@ -18,8 +18,11 @@ class QWidget;
 
 namespace fes::ui {
 
-// The smallest "nice" number (1, 2, 2.5, 5 x 10^k) >= value, for value > 0.
-double niceCeil(double value);
+// The smallest "nice" number >= value, for value > 0: 1, 2, 2.5, 5 x 10^k, or with `fine`
+// also 1.5, 3, 4, 6, 8 x 10^k (axis spans that do not leave half the plot empty).
+double niceCeil(double value, bool fine = false);
+// Sets the range and ticks at a nice interval (about 4 to 8 of them), anchored at 0.
+void setAxisRange(QValueAxis* axis, double lo, double hi);
 
 // A value axis that only grows: [lo, hi] is widened in nice steps to take in new values.
 class GrowingRange {

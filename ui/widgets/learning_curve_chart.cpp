@@ -41,7 +41,7 @@ LearningCurveChart::LearningCurveChart(QWidget* parent) : QWidget(parent) {
   x_ = new QValueAxis(c);
   y_ = new QValueAxis(c);
   x_->setLabelFormat(QStringLiteral("%d"));
-  y_->setLabelFormat(QStringLiteral("%.4g"));
+  y_->setLabelFormat(QStringLiteral("%g"));
   c->addAxis(x_, Qt::AlignBottom);
   c->addAxis(y_, Qt::AlignLeft);
   for (QAbstractSeries* s : c->series()) {
@@ -67,21 +67,21 @@ void LearningCurveChart::clear() {
   x_range_.reset();
   y_range_.reset();
   y_empty_ = true;
-  x_->setRange(x_range_.lo(), x_range_.hi());
-  y_->setRange(y_range_.lo(), y_range_.hi());
+  setAxisRange(x_, x_range_.lo(), x_range_.hi());
+  setAxisRange(y_, y_range_.lo(), y_range_.hi());
 }
 
 void LearningCurveChart::include(double episode, double value) {
-  if (x_range_.include(episode)) x_->setRange(x_range_.lo(), x_range_.hi());
+  if (x_range_.include(episode)) setAxisRange(x_, x_range_.lo(), x_range_.hi());
   if (y_empty_) {
     // the first value sets the scale: a span around it, not around 0..1
     const double span = niceCeil(std::max(1.0, std::abs(value) * 0.2));
     y_range_ = GrowingRange(std::floor((value - span) / span) * span,
                             std::ceil((value + span) / span) * span);
     y_empty_ = false;
-    y_->setRange(y_range_.lo(), y_range_.hi());
+    setAxisRange(y_, y_range_.lo(), y_range_.hi());
   } else if (y_range_.include(value)) {
-    y_->setRange(y_range_.lo(), y_range_.hi());
+    setAxisRange(y_, y_range_.lo(), y_range_.hi());
   }
 }
 

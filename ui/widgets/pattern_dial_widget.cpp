@@ -207,42 +207,66 @@ void PatternDialWidget::relayout() {
                                   [](const plot::DialPattern& p) { return !p.label.empty(); });
   l.label_height = labels ? fm.height() + 4.0 : 2.0;
   l.info_height = std::max(1.0, rings) * sfm.height() + 6.0;
-  l.tick_space =
-      12.0 + 6.0 + std::max(sfm.horizontalAdvance(QStringLiteral("330°")), sfm.height() * 1.2);
+  // room for the tick labels: their boxes sit just outside the ticks (see paintEvent)
+  const double label_w = sfm.horizontalAdvance(QStringLiteral("270°"));
+  l.tick_space_x = 14.0 + label_w + 4.0;
+  l.tick_space_y = 14.0 + sfm.height() + 2.0;
   int notes = ignored_patterns_ > 0 ? 1 : 0;
   for (const plot::DialPattern& p : patterns_) {
     for (const StimulationWindow& w : p.pattern.muscles) notes += plot::drawableWindow(w) ? 0 : 1;
   }
-  const double legend_h = sfm.height() * (2.0 + notes) + 8.0;
+  l.any_band = std::any_of(band.begin(), band.end(), [](bool b) { return b; });
+  const double legend_h = sfm.height() * (2.0 + notes + (l.any_band ? 1 : 0)) + 8.0;
   const QRectF all = QRectF(rect()).adjusted(6.0, 4.0, -6.0, -4.0);
   const QRectF area(all.left(), all.top(), all.width(), std::max(0.0, all.height() - legend_h));
   l.legend = QRectF(all.left(), area.bottom() + 4.0, all.width(), legend_h - 4.0);
+  // the widest line of numbers under a dial, so a layout that would cut it loses
+  double info_w = 0.0;
+  for (const plot::DialPattern& p : patterns_) {
+    for (size_t m = 0; m < kMuscleGroupCount; ++m) {
+      if (!shown[m]) continue;
+      const auto g = static_cast<MuscleGroup>(m);
+      info_w = std::max(info_w, sfm.horizontalAdvance(tr("%1: %2").arg(muscleDisplayName(g),
+                                                                       windowText(p.pattern, g))));
+    }
+  }
+  info_w += sfm.height() + 14.0;  // swatch and margins
   const int n = static_cast<int>(patterns_.size());
   int best_columns = 1;
-  double best_r = -1.0;
+  double best_score = -1e9;
   for (int c = 1; c <= std::max(1, n); ++c) {
     const int rows = (std::max(1, n) + c - 1) / c;
     const double cw = area.width() / c, ch = area.height() / rows;
-    const double r = std::min(cw - 2.0 * l.tick_space,
-                              ch - l.label_height - l.info_height - 2.0 * l.tick_space) /
+    const double r = std::min(cw - 2.0 * l.tick_space_x,
+                              ch - l.label_height - l.info_height - 2.0 * l.tick_space_y) /
                      2.0;
-    if (r > best_r + 0.5) {
-      best_r = r;
+    const double score = cw >= info_w ? r : r * 0.6;
+    if (score > best_score + 0.5) {
+      best_score = score;
       best_columns = c;
     }
   }
-  const double radius = std::max(best_r, 16.0);
   const int columns = best_columns;
   const int rows = (std::max(1, n) + columns - 1) / columns;
   const double cw = area.width() / columns, ch = area.height() / rows;
+  const double radius =
+      std::max(16.0, std::min(cw - 2.0 * l.tick_space_x,
+                              ch - l.label_height - l.info_height - 2.0 * l.tick_space_y) /
+                         2.0);
+  // small dials are labelled every 90° only, so their labels do not collide
+  l.tick_label_step = radius >= 75.0 ? 30 : 90;
   l.hub_radius = radius * plot::kDialHubFraction;
   const auto ring_layout = plot::layoutRings(radius, l.hub_radius, shown, band, true);
   for (int k = 0; k < n; ++k) {
-    const QRectF cell(area.left() + cw * (k % columns), area.top() + ch * (k / columns), cw, ch);
-    const double content = l.label_height + 2.0 * (l.tick_space + radius) + l.info_height;
+    const int row = k / columns;
+    // an incomplete last row is centred
+    const int in_row = std::min(columns, n - row * columns);
+    const double row_left = area.left() + (area.width() - cw * in_row) / 2.0;
+    const QRectF cell(row_left + cw * (k % columns), area.top() + ch * row, cw, ch);
+    const double content = l.label_height + 2.0 * (l.tick_space_y + radius) + l.info_height;
     const double top = cell.top() + std::max(0.0, (ch - content) / 2.0);
     DialFrame f;
-    f.centre = {cell.center().x(), top + l.label_height + l.tick_space + radius};
+    f.centre = {cell.center().x(), top + l.label_height + l.tick_space_y + radius};
     f.radius = radius;
     f.rings = ring_layout;
     l.dials.push_back(f);
@@ -300,7 +324,9 @@ QString PatternDialWidget::windowText(const Pattern& pattern, MuscleGroup muscle
   if (w == nullptr || !plot::drawableWindow(*w)) return tr("not stimulated");
   QString s = tr("ON %1 → OFF %2")
                   .arg(degreesText(wrapDegrees(w->on_deg)), degreesText(wrapDegrees(w->off_deg)));
-  if (w->intensity < 1.0) s += u' ' + tr("(intensity %1)").arg(w->intensity, 0, 'f', 2);
+  if (w->intensity < 1.0) {
+    s += QStringLiteral(" · ") + tr("%1 %").arg(std::round(w->intensity * 100.0), 0, 'f', 0);
+  }
   return s;
 }
 
@@ -540,7 +566,7 @@ void PatternDialWidget::paintEvent(QPaintEvent* /*event*/) {
       p.setFont(bold);
       p.setPen(ink);
       const QRectF label_rect(layout_.cells[k].left(),
-                              f.centre.y - f.radius - layout_.tick_space - layout_.label_height,
+                              f.centre.y - f.radius - layout_.tick_space_y - layout_.label_height,
                               layout_.cells[k].width(), layout_.label_height);
       p.drawText(label_rect, Qt::AlignHCenter | Qt::AlignBottom,
                  QFontMetricsF(bold).elidedText(QString::fromStdString(dp.label), Qt::ElideRight,
@@ -615,7 +641,7 @@ void PatternDialWidget::paintEvent(QPaintEvent* /*event*/) {
                  toQ(plot::dialPoint(f.centre, f.radius + (major ? 11.0 : 7.0), a)));
     }
     p.setFont(small);
-    for (int a = 0; a < 360; a += kTickStepDeg) {
+    for (int a = 0; a < 360; a += layout_.tick_label_step) {
       const QString text = a == 0 ? tr("0° TDC") : degreesText(a);
       p.setFont(a == 0 ? small_bold : small);
       const QFontMetricsF tfm(a == 0 ? small_bold : small);
@@ -659,7 +685,7 @@ void PatternDialWidget::paintEvent(QPaintEvent* /*event*/) {
     }
     // the numbers under the dial
     {
-      double y = f.centre.y + f.radius + layout_.tick_space + 2.0;
+      double y = f.centre.y + f.radius + layout_.tick_space_y + 2.0;
       const double sw = std::round(sfm.height() * 0.7);
       double text_w = 0.0;
       for (const DialRing& r : f.rings) {
@@ -720,25 +746,34 @@ void PatternDialWidget::paintEvent(QPaintEvent* /*event*/) {
       const QPointF at = toQ(h.position);
       const QColor colour = muscleQColor(h.muscle);
       if (sel && *sel == i) {
+        // the selected handle: a ring in the text colour (dashed while the dial has no focus)
         p.setBrush(Qt::NoBrush);
-        p.setPen(QPen(highlight, 3.0, hasFocus() ? Qt::SolidLine : Qt::DotLine));
+        p.setPen(QPen(base, 6.0));
+        p.drawEllipse(at, rv + 5.0, rv + 5.0);
+        p.setPen(QPen(ink, 3.0, hasFocus() ? Qt::SolidLine : Qt::DashLine));
         p.drawEllipse(at, rv + 5.0, rv + 5.0);
       }
-      // ON: a filled knob; OFF: a ring (also told apart by their tooltips)
+      // ON: a filled knob; OFF: a ring (also told apart by their glyphs and tooltips)
+      QColor glyph = ink;
       if (h.edge == DialEdge::on) {
-        p.setPen(QPen(base, 2.5));
+        p.setPen(QPen(ink, 1.5));
         p.setBrush(colour);
+        // black on light muscle colours (orange), white on dark ones (blue, green)
+        const double luma =
+            0.2126 * colour.redF() + 0.7152 * colour.greenF() + 0.0722 * colour.blueF();
+        glyph = luma > 0.5 ? QColor(Qt::black) : QColor(Qt::white);
       } else {
         p.setPen(QPen(colour, 3.5));
         p.setBrush(base);
       }
       p.drawEllipse(at, rv, rv);
-      p.setPen(QPen(h.edge == DialEdge::on ? base : ink, 1.5));
+      p.setPen(glyph);
       p.setFont(small_bold);
       const QString letter =
           h.edge == DialEdge::on ? tr("I", "ON handle glyph") : tr("O", "OFF handle glyph");
-      if (rv >= 10.0)
+      if (rv >= 10.0) {
         p.drawText(QRectF(at.x() - rv, at.y() - rv, 2 * rv, 2 * rv), Qt::AlignCenter, letter);
+      }
     }
   }
   // legend and notes
@@ -755,6 +790,7 @@ void PatternDialWidget::paintEvent(QPaintEvent* /*event*/) {
   line(tr("Solid: right leg · light, inner: left leg (+180°)") +
            (crank_deg_ ? tr(" · line: right crank") : QString()),
        ink);
+  if (layout_.any_band) line(tr("Band: learned policy intensity; dashed circle = 0.5"), ink);
   line(tr("0° = right pedal at top, forward clockwise"), muted);
   if (ignored_patterns_ > 0) {
     line(tr("Note: only the first %1 patterns are shown; %2 more ignored")

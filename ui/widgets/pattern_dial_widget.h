@@ -90,7 +90,10 @@ class PatternDialWidget : public QWidget {
     std::vector<plot::DialFrame> dials;
     std::vector<QRectF> cells;
     double hub_radius = 0.0;
-    double label_height = 0.0, info_height = 0.0, tick_space = 0.0;
+    double label_height = 0.0, info_height = 0.0;
+    double tick_space_x = 0.0, tick_space_y = 0.0;  // around a dial for its tick labels
+    int tick_label_step = 30;
+    bool any_band = false;  // a policy band on some ring: the legend explains it
     QRectF legend;
   };
   void relayout();

@@ -67,21 +67,38 @@ V pelvisToWorld(const model::LegGeometry& g, V p) {
   return V{g.hip_x_m, g.hip_y_m} + rot(g.seat_angle_rad, p - hip_in_pelvis);
 }
 
-// The world position of a muscle path point on the given leg posture (moving points at
-// their knee-0 place: a drawing, not a length computation).
+// A moving path point (tibia frame) at knee angle q, as the engine's muscle paths place it
+// (muscle_path.cpp, evaluateCurve): the splines scaled by k_s, plus OpenSim's tibia offset
+// from the pin knee, R(-q) k_t (tx(q), ty(q) - knee_y).
+V movingPoint(const model::KneeCurve& curve, double q, double k_t, double k_s) {
+  double slope = 0.0;
+  V p{k_s * model::evaluateSpline(curve.x, q, &slope),
+      k_s * model::evaluateSpline(curve.y, q, &slope)};
+  if (curve.tx != nullptr && curve.ty != nullptr) {
+    const V t{k_t * model::evaluateSpline(*curve.tx, q, &slope),
+              k_t * (model::evaluateSpline(*curve.ty, q, &slope) - curve.knee_y)};
+    p = p + rot(-q, t);
+  }
+  return p;
+}
+
+// The world position of a muscle path point on the given leg posture.
 V pathPointWorld(const model::LegGeometry& g, const LegDrawing& d, const model::PathPoint& p) {
   const double k_s = g.shank_m / model::kNominalShank_m;
+  const double k_t = g.thigh_m / model::kNominalThigh_m;
+  V local{p.x, p.y};
+  if (p.curve != nullptr) local = movingPoint(*p.curve, d.phi_tibia - d.phi_femur, k_t, k_s);
   switch (p.segment) {
     case model::Segment::pelvis:
-      return pelvisToWorld(g, {p.x, p.y});
+      return pelvisToWorld(g, local);
     case model::Segment::femur:
-      return d.hip + rot(d.phi_femur, {p.x, p.y});
+      return d.hip + rot(d.phi_femur, local);
     case model::Segment::tibia:
-      return d.knee + rot(d.phi_tibia, {p.x, p.y});
+      return d.knee + rot(d.phi_tibia, local);
     case model::Segment::calcn: {
       const V offset{k_s * model::gait10dof18musc::kCalcnInTibia_m[0],
                      k_s * model::gait10dof18musc::kCalcnInTibia_m[1]};
-      return d.knee + rot(d.phi_tibia, V{p.x, p.y} + offset);
+      return d.knee + rot(d.phi_tibia, local + offset);
     }
   }
   return d.hip;
@@ -112,7 +129,7 @@ Trunk trunkOf(const model::LegGeometry& g) {
   t.lumbar = pelvisToWorld(g, {-0.1007, 0.0815});
   const V up = rot(g.seat_angle_rad, {0.0, 1.0});
   t.shoulder = t.lumbar + (0.42 * k) * up;
-  t.head = t.lumbar + (0.60 * k) * up;
+  t.head = t.lumbar + (0.56 * k) * up;
   t.head_radius = 0.095 * k;
   return t;
 }
@@ -123,7 +140,7 @@ struct Seat {
 };
 Seat seatOf(const model::LegGeometry& g) {
   const double k = g.thigh_m / model::kNominalThigh_m;
-  return {pelvisToWorld(g, {-0.19, -0.14}), pelvisToWorld(g, {0.10 + 0.1 * k, -0.14}),
+  return {pelvisToWorld(g, {-0.19, -0.14}), pelvisToWorld(g, {0.02 + 0.06 * k, -0.14}),
           pelvisToWorld(g, {-0.19, 0.50})};
 }
 
@@ -264,6 +281,12 @@ bool RigView::reachable(bool left_leg) const {
   return model::solveLegPose(geometry_, rad(crank_deg_), left_leg).reachable;
 }
 
+QString RigView::failureText() const {
+  if (!failure_deg_) return {};
+  return tr("Reach check fails at %1°").arg(QString::number(*failure_deg_, 'f', 0)) +
+         (remedy_.isEmpty() ? QString() : QStringLiteral(": ") + remedy_);
+}
+
 QStringList RigView::figures() const {
   return {tr("thigh %1 cm").arg(cm(setup_.thigh_m)), tr("shank %1 cm").arg(cm(setup_.shank_m)),
           tr("crank %1 cm").arg(cm(setup_.crank_arm_m)),
@@ -297,9 +320,11 @@ void RigView::computeBounds() {
     y0 = std::min(y0, p.y);
     y1 = std::max(y1, p.y);
   };
-  for (int a = 0; a < 360; a += 10) {
+  ever_unreachable_ = false;
+  for (int a = 0; a < 360; a += 5) {
     for (const bool left : {false, true}) {
       const LegDrawing d = legDrawing(geometry_, rad(a), left);
+      ever_unreachable_ = ever_unreachable_ || !d.reachable;
       for (const V p : {d.hip, d.knee, d.ankle, d.heel, d.toe, d.toe_top, d.pedal,
                         d.pedal + V{kPedalHalf_m, 0.0}, d.pedal - V{kPedalHalf_m, 0.0}}) {
         add(p);
@@ -335,10 +360,10 @@ double RigView::headerHeight(double width) const {
 
 double RigView::footerHeight(double width) const {
   const QFontMetricsF fm(smallFont(font()));
-  double h = fm.height() + 14.0;  // scale bar and angle
+  double h = fm.height() + 14.0;                  // scale bar and angle
+  if (ever_unreachable_) h += fm.height() + 4.0;  // the line that says where the foot misses
   if (failure_deg_) {
-    const QString text = tr("Out of reach at %1°").arg(QString::number(*failure_deg_, 'f', 0)) +
-                         (remedy_.isEmpty() ? QString() : QStringLiteral(": ") + remedy_);
+    const QString text = failureText();
     h += fm.boundingRect(QRectF(0, 0, width - 16.0, 1e6), Qt::TextWordWrap, text).height() + 14.0;
   }
   return h;
@@ -381,7 +406,8 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
   const QColor frame_colour = mix(base, ink, 0.45);
   const QColor off_grey = mix(base, ink, 0.4);
   const QColor body = mix(base, ink, 0.14);
-  const QColor red(0xD5, 0x00, 0x00);
+  // red, brighter on a dark background
+  const QColor red = base.lightnessF() < 0.5 ? QColor(0xFF, 0x4D, 0x40) : QColor(0xD5, 0x00, 0x00);
   p.fillRect(rect(), base);
   const auto W = [this](V v) { return toWidget(v.x, v.y); };
   const double px = frame_.scale;  // pixels per metre
@@ -399,6 +425,8 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
   const Trunk trunk = trunkOf(geometry_);
   p.setPen(QPen(body, std::max(6.0, 0.11 * px), Qt::SolidLine, Qt::RoundCap));
   p.drawLine(W(trunk.lumbar), W(trunk.shoulder));
+  p.setPen(QPen(body, std::max(3.0, 0.05 * px), Qt::SolidLine, Qt::RoundCap));
+  p.drawLine(W(trunk.shoulder), W(trunk.head));
   p.setPen(QPen(mix(base, ink, 0.5), 1.5));
   p.setBrush(body);
   p.drawEllipse(W(trunk.head), trunk.head_radius * px, trunk.head_radius * px);
@@ -421,7 +449,7 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
       c.setAlphaF(static_cast<float>(c.alphaF() * alpha));
       return c;
     };
-    const QColor bone = fade(mix(base, ink, left ? 0.55 : 0.8));
+    const QColor bone = fade(mix(base, ink, left ? 0.35 : 0.6));
     // crank arm and pedal of this leg
     p.setPen(QPen(fade(ink), std::max(3.0, 0.018 * px), Qt::SolidLine, Qt::RoundCap));
     p.drawLine(W({0.0, 0.0}), W(d.pedal));
@@ -430,7 +458,7 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
     p.drawLine(W(d.pedal - V{kPedalHalf_m, 0.0}), W(d.pedal + V{kPedalHalf_m, 0.0}));
     // segments
     p.setBrush(Qt::NoBrush);
-    p.setPen(QPen(bone, std::max(4.0, 0.035 * px), Qt::SolidLine, Qt::RoundCap));
+    p.setPen(QPen(bone, std::max(3.0, 0.02 * px), Qt::SolidLine, Qt::RoundCap));
     p.drawLine(W(d.hip), W(d.knee));
     p.drawLine(W(d.knee), W(d.ankle));
     QPolygonF foot;
@@ -444,7 +472,7 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
     p.setPen(QPen(base, 1.5));
     p.setBrush(bone);
     for (const V j : {d.hip, d.knee, d.ankle}) {
-      p.drawEllipse(W(j), std::max(3.0, 0.012 * px), std::max(3.0, 0.012 * px));
+      p.drawEllipse(W(j), std::max(3.0, 0.01 * px), std::max(3.0, 0.01 * px));
     }
     // muscles, by activation: grey (0) to the muscle's colour (1), thicker when active
     const auto& act = left ? left_ : right_;
@@ -456,7 +484,7 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
       for (const model::PathPoint& q : m.points) line << W(pathPointWorld(geometry_, d, q));
       const QColor c = fade(mix(off_grey, muscleQColor(*g), a));
       p.setBrush(Qt::NoBrush);
-      p.setPen(QPen(c, 2.0 + 4.0 * a, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+      p.setPen(QPen(c, 2.5 + 4.5 * a, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
       p.drawPolyline(line);
     }
     // the pedal spindle; a foot that misses it is marked
@@ -495,12 +523,16 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
     p.drawLine(*at + QPointF(-7, 7), *at + QPointF(7, -7));
     p.setFont(small_bold);
     const QString label = tr("fails at %1°").arg(QString::number(*failure_deg_, 'f', 0));
-    const double lw = fm.horizontalAdvance(label) * 1.1;
-    QPointF text_at = *at + QPointF(14.0, -14.0);
-    if (text_at.x() + lw > width() - 4.0) text_at.setX(at->x() - 14.0 - lw);
+    const double lw = QFontMetricsF(small_bold).horizontalAdvance(label) + 10.0;
+    QPointF text_at = *at + QPointF(16.0, -14.0);
+    if (text_at.x() + lw > width() - 4.0) text_at.setX(at->x() - 16.0 - lw);
+    // on a pill of the background colour, readable over the drawing
+    const QRectF pill(text_at.x(), text_at.y() - fm.height(), lw, fm.height());
+    p.setPen(QPen(red, 1.2));
+    p.setBrush(base);
+    p.drawRoundedRect(pill, 4.0, 4.0);
     p.setPen(red);
-    p.drawText(QRectF(text_at.x(), text_at.y() - fm.height(), lw, fm.height()),
-               Qt::AlignLeft | Qt::AlignVCenter, label);
+    p.drawText(pill, Qt::AlignCenter, label);
   }
 
   // header: the figures and the muscle legend
@@ -553,19 +585,27 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
     p.drawText(QRectF(x0 + bar_px + 8.0, fy, 200.0, fm.height() + 4.0),
                Qt::AlignLeft | Qt::AlignVCenter,
                tr("%1 cm").arg(QString::number(bar_m * 100.0, 'f', 0)));
-    QString angle = tr("right crank %1° (0° = top, forward clockwise)")
-                        .arg(QString::number(crank_deg_, 'f', 0));
-    const bool miss = !reachable(false) || !reachable(true);
-    if (miss) angle = tr("pedal out of reach") + QStringLiteral("  ·  ") + angle;
-    p.setPen(miss ? red : muted);
+    const QString angle = tr("right crank %1°").arg(QString::number(crank_deg_, 'f', 0)) +
+                          QStringLiteral("  ·  ") + tr("0° = pedal at top, forward clockwise");
+    p.setPen(muted);
     const double aw = frame_.footer.width() - bar_px - 70.0;
     p.drawText(QRectF(frame_.footer.right() - aw, fy, aw, fm.height() + 4.0),
-               Qt::AlignRight | Qt::AlignVCenter, fm.elidedText(angle, Qt::ElideLeft, aw));
+               Qt::AlignRight | Qt::AlignVCenter, fm.elidedText(angle, Qt::ElideRight, aw));
     fy += fm.height() + 14.0;
+    if (ever_unreachable_) {
+      const bool miss = !reachable(false) || !reachable(true);
+      const QString text = miss ? tr("Here a foot cannot reach its pedal (dashed red): the leg is "
+                                     "drawn as close as it gets.")
+                                : tr("Over part of the revolution a foot cannot reach its pedal.");
+      p.setPen(miss ? red : muted);
+      p.drawText(QRectF(frame_.footer.left(), fy - 8.0, frame_.footer.width(), fm.height()),
+                 Qt::AlignLeft | Qt::AlignVCenter,
+                 fm.elidedText(text, Qt::ElideRight, frame_.footer.width()));
+      fy += fm.height() + 4.0;
+    }
   }
   if (failure_deg_) {
-    const QString text = tr("Out of reach at %1°").arg(QString::number(*failure_deg_, 'f', 0)) +
-                         (remedy_.isEmpty() ? QString() : QStringLiteral(": ") + remedy_);
+    const QString text = failureText();
     const QRectF box(frame_.footer.left(), fy - 4.0, frame_.footer.width(),
                      frame_.footer.bottom() - fy + 4.0);
     QColor fill = red;

@@ -86,6 +86,7 @@ class RigView : public QWidget {
   void computeBounds();
   [[nodiscard]] double headerHeight(double width) const;
   [[nodiscard]] double footerHeight(double width) const;
+  [[nodiscard]] QString failureText() const;
 
   fes::Setup setup_;
   model::LegGeometry geometry_{};
@@ -95,6 +96,7 @@ class RigView : public QWidget {
   std::optional<fes::Pattern> pattern_;
   std::optional<double> failure_deg_;
   QString remedy_;
+  bool ever_unreachable_ = false;  // a foot misses its pedal somewhere in the revolution
   double cadence_rpm_ = 30.0;
   QTimer timer_;
   QElapsedTimer clock_;
