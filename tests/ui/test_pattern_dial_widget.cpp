@@ -276,7 +276,7 @@ class TestPatternDialWidget : public QObject {
                qPrintable(QStringLiteral("left leg not light quadriceps at %1°").arg(a)));
       QVERIFY(fes::testing::colourDistance(at(a, rr), quadColour()) > 60);  // right: not here
     }
-    for (const double a : {330.0, 350.0, 10.0}) {
+    for (const double a : {335.0, 350.0, 10.0}) {                   // (off the 30° grid lines)
       QVERIFY(fes::testing::colourDistance(at(a, rl), track) < 8);  // left: not here
     }
     // the tooltip names the leg under the pointer
@@ -385,6 +385,15 @@ class TestPatternDialWidget : public QObject {
           {"EMG-based", quadHam(280, 25, 95, 185), {}}},
          false);
     fes::testing::saveScreenshots(*w_, QStringLiteral("dial-compare"), [] {});
+    fes::plot::DialPattern learned{"learned policy", quadHam(300, 40, 100, 200), {}};
+    for (int b = 0; b < 72; ++b) {
+      const double a = b * 5.0 + 2.5;
+      learned.policy_curve[0].push_back(fes::insideWindow(290, 50, a) ? 0.9 : 0.1);
+      learned.policy_curve[1].push_back(0.5 + 0.45 * std::sin((a - 60.0) * std::numbers::pi / 180));
+    }
+    show({600, 600}, {learned}, false);
+    w_->setCrankMarker(200.0);
+    fes::testing::saveScreenshots(*w_, QStringLiteral("dial-policy"), [] {});
   }
 };
 
