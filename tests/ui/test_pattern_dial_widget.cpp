@@ -105,6 +105,44 @@ class TestPatternDialWidget : public QObject {
     }
   }
 
+  void engineGeometryRules() {
+    // the pure functions both dials share (engine/plot/dial_geometry.h)
+    using namespace fes::plot;
+    QCOMPARE(sweepDegrees(300, 40), 100.0);
+    QCOMPARE(sweepDegrees(40, 40), 360.0);
+    QCOMPARE(signedDegrees(350, 10), 20.0);
+    QCOMPARE(signedDegrees(10, 350), -20.0);
+    QCOMPARE(signedDegrees(0, 180), 180.0);
+    QCOMPARE(midAngle(300, 40), 350.0);
+    const fes::StimulationWindow w{MuscleGroup::quadriceps, 300, 40, 1.0};
+    QCOMPARE(moveWindowEdge(w, DialEdge::on, 70).on_deg, 10.0);  // across 0°
+    QCOMPARE(moveWindowEdge(w, DialEdge::off, -40).off_deg, 0.0);
+    QCOMPARE(moveWindowEdge(w, DialEdge::off, -41).off_deg, 359.0);
+    QCOMPARE(moveWindowEdge(w, DialEdge::on, 95).on_deg, 30.0);      // 10° minimum
+    QCOMPARE(moveWindowEdge(w, DialEdge::off, 300).off_deg, 290.0);  // 350° maximum
+    QCOMPARE(moveWindowEdge(w, DialEdge::on, -1e9).on_deg, 50.0);
+    // a window already narrower than the limit is not narrowed further, but may widen
+    const fes::StimulationWindow narrow{MuscleGroup::quadriceps, 100, 105, 1.0};
+    QCOMPARE(moveWindowEdge(narrow, DialEdge::on, 1).on_deg, 100.0);
+    QCOMPARE(moveWindowEdge(narrow, DialEdge::on, -1).on_deg, 99.0);
+    // ties between overlapping hit areas go to the earlier handle
+    const std::vector<DialHandle> hs = {{MuscleGroup::quadriceps, DialEdge::on, 0, {0, 0}},
+                                        {MuscleGroup::quadriceps, DialEdge::off, 0, {10, 0}}};
+    QCOMPARE(hitHandle(hs, {5, 0}, 22), std::optional<size_t>(0));
+    QCOMPARE(hitHandle(hs, {9, 0}, 22), std::optional<size_t>(1));
+    QVERIFY(!hitHandle(hs, {40, 0}, 22).has_value());
+    const auto outline = sectorOutline({0, 0}, 10, 20, 350, 10, 1.0);
+    QCOMPARE(outline.size(), size_t{42});
+    QVERIFY(std::abs(outline.front().y + 20.0 * std::cos(350.0 * std::numbers::pi / 180)) < 1e-12);
+    DialFrame f{
+        {0, 0},
+        100,
+        layoutRings(100, 100 * kDialHubFraction, {true, true, false}, {false, false, false}, true)};
+    QVERIFY(!hitDial(f, {0, -101}).has_value());
+    QCOMPARE(hitDial(f, {0, -95})->muscle, std::optional(MuscleGroup::quadriceps));
+    QVERIFY(!hitDial(f, {0, 0}, f.radius * kDialHubFraction).has_value());
+  }
+
   void handleHitTargetsAre44Pixels() {
     showDefault();
     QVERIFY(2.0 * PatternDialWidget::kHandleHitRadius >= 44.0);
