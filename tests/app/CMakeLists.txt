@@ -48,3 +48,12 @@ target_link_libraries(test_sim_to_real_study PRIVATE fes_warnings nlohmann_json:
 target_compile_definitions(test_sim_to_real_study PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
 add_dependencies(test_sim_to_real_study fescycle)
 gtest_discover_tests(test_sim_to_real_study DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# `fescycle` with no arguments on a display (a real Xvfb server, a fresh HOME) opens the
+# wizard window: its title and size as the X server sees them (xwininfo).
+add_executable(test_gui_window test_gui_window.cpp)
+target_link_libraries(test_gui_window PRIVATE fes_warnings GTest::gtest_main)
+target_include_directories(test_gui_window PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(test_gui_window PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
+add_dependencies(test_gui_window fescycle)
+gtest_discover_tests(test_gui_window DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
