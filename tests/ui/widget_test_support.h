@@ -5,6 +5,7 @@
 // PNGs there (light, dark, 150 % font); without it, it is skipped.
 #include <QApplication>
 #include <QColor>
+#include <QCoreApplication>
 #include <QDir>
 #include <QImage>
 #include <QPalette>
@@ -55,13 +56,21 @@ void saveScreenshots(QWidget& widget, const QString& name, Prepare prepare) {
   widget.setPalette(light);
   widget.setFont(font);
   prepare();
+  // layouts (QtCharts' among them) settle on the event loop
+  const auto settle = [] {
+    QCoreApplication::sendPostedEvents();
+    QCoreApplication::processEvents();
+  };
+  settle();
   widget.grab().save(dir + u'/' + name + QStringLiteral("-light.png"));
   widget.setPalette(darkPalette());
+  settle();
   widget.grab().save(dir + u'/' + name + QStringLiteral("-dark.png"));
   widget.setPalette(light);
   QFont big = font;
   big.setPointSizeF(font.pointSizeF() * 1.5);
   widget.setFont(big);
+  settle();
   widget.grab().save(dir + u'/' + name + QStringLiteral("-font150.png"));
   widget.setFont(font);
 }

@@ -585,10 +585,14 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
     p.drawText(QRectF(x0 + bar_px + 8.0, fy, 200.0, fm.height() + 4.0),
                Qt::AlignLeft | Qt::AlignVCenter,
                tr("%1 cm").arg(QString::number(bar_m * 100.0, 'f', 0)));
-    const QString angle = tr("right crank %1°").arg(QString::number(crank_deg_, 'f', 0)) +
-                          QStringLiteral("  ·  ") + tr("0° = pedal at top, forward clockwise");
-    p.setPen(muted);
     const double aw = frame_.footer.width() - bar_px - 70.0;
+    QString angle = tr("right crank %1°").arg(QString::number(crank_deg_, 'f', 0));
+    const QString convention = tr("0° = pedal at top, forward clockwise");
+    // the convention only where it fits whole
+    if (fm.horizontalAdvance(angle + QStringLiteral("  ·  ") + convention) <= aw) {
+      angle += QStringLiteral("  ·  ") + convention;
+    }
+    p.setPen(muted);
     p.drawText(QRectF(frame_.footer.right() - aw, fy, aw, fm.height() + 4.0),
                Qt::AlignRight | Qt::AlignVCenter, fm.elidedText(angle, Qt::ElideRight, aw));
     fy += fm.height() + 14.0;
