@@ -162,6 +162,9 @@ class TestRigView : public QObject {
     const double stopped = view.crankAngle();
     QTest::qWait(100);
     QCOMPARE(view.crankAngle(), stopped);
+    QCOMPARE(view.cadenceRpm(), 60.0);  // stopping keeps the cadence
+    view.setPattern(std::nullopt);
+    QCOMPARE(view.rightActivations()[0], 0.0);
   }
 
   void screenshots() {

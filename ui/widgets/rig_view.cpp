@@ -217,12 +217,13 @@ void RigView::setActivations(const std::array<double, fes::kMuscleGroupCount>& r
 
 void RigView::setPattern(std::optional<fes::Pattern> pattern) {
   pattern_ = std::move(pattern);
+  if (!pattern_) right_ = left_ = {};  // nothing stimulates any more
   followPattern();
   update();
 }
 
 void RigView::setAnimating(bool animating, double cadence_rpm) {
-  if (std::isfinite(cadence_rpm)) cadence_rpm_ = cadence_rpm;
+  if (animating && std::isfinite(cadence_rpm)) cadence_rpm_ = cadence_rpm;
   if (animating) {
     clock_.start();
     if (!timer_.isActive()) timer_.start();

@@ -43,7 +43,8 @@ class RigView : public QWidget {
   // --- additions to the first contract ---------------------------------------------
   // With a pattern set, every change of the crank angle (setCrankAngle or the animation)
   // sets the activations to the pattern's intensities there; setActivations overrides
-  // them until the next change.
+  // them until the next change. Removing the pattern sets them to 0. setAnimating(false, ...)
+  // stops the crank and keeps the cadence it turned at.
   [[nodiscard]] const std::array<double, fes::kMuscleGroupCount>& rightActivations() const;
   [[nodiscard]] const std::array<double, fes::kMuscleGroupCount>& leftActivations() const;
   [[nodiscard]] bool isAnimating() const;
