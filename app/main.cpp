@@ -2,6 +2,7 @@
 //   fescycle [--gui] [--projects DIR] [--test-budget] [--seed N] [--screenshots DIR]
 //       the setup wizard (ui/wizard/); without --gui only when a display exists,
 //       otherwise no arguments run --headless as before
+//   fescycle --therapist [--projects DIR] [PROJECT...]   the therapist's workspace
 //   fescycle --headless [--setup FILE] [--cyclist PROFILE|SEED] [--out DIR] ...
 //       the whole method without a display (see --help)
 //   fescycle simulate --setup FILE --pattern FILE --seconds T [--start-deg A] [--json]
@@ -18,6 +19,7 @@
 #include "png_export.h"
 #include "simulate_command.h"
 #include "study_command.h"
+#include "therapist/therapist_main.h"
 #include "train_command.h"
 #include "wizard/gui_main.h"
 
@@ -26,6 +28,12 @@ int main(int argc, char** argv) {
     // the wizard: `--gui`, or no command-line arguments (GUI options aside) on a display
     QStringList raw;
     for (int i = 0; i < argc; ++i) raw << QString::fromLocal8Bit(argv[i]);
+    if (fes::ui::wantsTherapist(raw)) {  // the therapist's workspace (ui/therapist/)
+      QApplication app(argc, argv);
+      QCoreApplication::setApplicationName("fescycle");
+      QCoreApplication::setApplicationVersion(FES_VERSION);
+      return fes::ui::runTherapist(QCoreApplication::arguments());
+    }
     if (fes::ui::wantsGui(raw) && !raw.contains("--help") && !raw.contains("-h")) {
       QApplication app(argc, argv);
       QCoreApplication::setApplicationName("fescycle");

@@ -58,7 +58,7 @@ ComparePage::ComparePage(WizardState& state, QWidget* parent) : WizardPage(state
   folder_label->setBuddy(folder_);
   json_ = new QPushButton(tr("Pattern (&JSON)"), export_box);
   svg_ = new QPushButton(tr("Dials (S&VG)"), export_box);
-  png_ = new QPushButton(tr("Dials (P&NG)"), export_box);
+  png_ = new QPushButton(tr("Dials (PN&G)"), export_box);
   pdf_ = new QPushButton(tr("Report (P&DF)"), export_box);
   json_->setAccessibleName(tr("Export the chosen pattern as JSON"));
   svg_->setAccessibleName(tr("Export the dials as SVG"));
@@ -117,9 +117,9 @@ void ComparePage::initializePage() {
   }
   showResult();
   if (evaluate_->isEnabled()) {
-    evaluate_->setFocus();
+    focusLater(evaluate_);
   } else {
-    json_->setFocus();
+    focusLater(json_);
   }
 }
 
@@ -173,6 +173,7 @@ void ComparePage::showResult() {
     lines << tr("%1: %2 RPM on average").arg(labelText(e.label)).arg(e.mean_rpm, 0, 'f', 1);
   }
   chart_->setTimeRange(longest);
+  chart_->flush();
   if (const auto gain = pipeline::fineTuningGainPercent(r)) {
     lines << tr("Fine-tuning changed the cadence by %1 %.").arg(*gain, 0, 'f', 1);
   }

@@ -69,7 +69,7 @@ void FineTunePage::initializePage() {
     bar_->setFormat("%p%");
     start_->setEnabled(!state_.busy());
     status_->setText(tr("This takes a few seconds to a minute."));
-    start_->setFocus();
+    focusLater(start_);
   } else {
     showResult();
   }

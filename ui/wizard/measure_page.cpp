@@ -144,7 +144,7 @@ void MeasurePage::initializePage() {
     }
   }
   revalidate();
-  spins_.front()->setFocus();
+  focusLater(spins_.front());
 }
 
 void MeasurePage::revalidate() {

@@ -188,7 +188,7 @@ void RigPage::initializePage() {
   status_->setText(
       tr("A test ramp shows how a muscle responds before the sessions. The "
          "EMERGENCY STOP button, Space and Esc stop it at once."));
-  cyclist_->setFocus();
+  focusLater(cyclist_);
 }
 
 void RigPage::testRamp(int channel) {

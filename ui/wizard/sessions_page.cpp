@@ -1,5 +1,6 @@
 #include "wizard/sessions_page.h"
 
+#include <QApplication>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QVBoxLayout>
@@ -16,12 +17,14 @@ SessionsPage::SessionsPage(WizardState& state, QWidget* parent) : WizardPage(sta
          "your legs do in them teaches the computer how your muscles really respond."));
   auto* layout = new QHBoxLayout(this);
   auto* left = new QVBoxLayout();
-  table_ = new QTableWidget(10, 3, this);
-  table_->setHorizontalHeaderLabels({tr("Pattern change"), tr("Mean"), tr("Status")});
+  table_ = new QTableWidget(10, 4, this);
+  table_->setHorizontalHeaderLabels({tr("#"), tr("Pattern change"), tr("Mean"), tr("Status")});
+  table_->verticalHeader()->setVisible(false);
   table_->verticalHeader()->setDefaultSectionSize(30);
-  table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
-  table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
   table_->horizontalHeader()->setSectionResizeMode(2, QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setSectionResizeMode(3, QHeaderView::ResizeToContents);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionMode(QAbstractItemView::NoSelection);
   table_->setFocusPolicy(Qt::NoFocus);
@@ -121,7 +124,7 @@ void SessionsPage::initializePage() {
   const project::NextStage next = state_.next();
   showSession(next.stage == project::StageId::session ? next.session_ordinal
                                                       : static_cast<int>(r.sessions.size()));
-  start_->setFocus();
+  focusLater(start_);
 }
 
 void SessionsPage::cleanupPage() { rest_timer_.stop(); }
@@ -141,15 +144,21 @@ void SessionsPage::refresh() {
     } else if (next.stage == project::StageId::session && ordinal == next.session_ordinal) {
       status = last_failed_ ? tr("ride again") : tr("next");
     }
-    table_->setVerticalHeaderItem(row, new QTableWidgetItem(QString::number(ordinal)));
-    table_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(planned.adjustment.name)));
-    table_->setItem(row, 1, new QTableWidgetItem(mean));
-    table_->setItem(row, 2, new QTableWidgetItem(status));
+    table_->setItem(row, 0, new QTableWidgetItem(QString::number(ordinal)));
+    table_->setItem(row, 1, new QTableWidgetItem(QString::fromStdString(planned.adjustment.name)));
+    table_->setItem(row, 2, new QTableWidgetItem(mean));
+    table_->setItem(row, 3, new QTableWidgetItem(status));
   }
   const bool at_session = next.stage == project::StageId::session;
   const bool can_start = at_session && !state_.busy() && rest_left_ <= 0 && state_.rig() &&
                          !state_.emergencyStopLatched() && !plan_.empty();
   start_->setEnabled(can_start);
+  // keyboard users: the next session is one Space away once it may start
+  if (can_start && isVisible() &&
+      (!QApplication::focusWidget() || !QApplication::focusWidget()->isEnabled() ||
+       !isAncestorOf(QApplication::focusWidget()))) {
+    start_->setFocus();
+  }
   if (at_session) {
     start_->setText(
         last_failed_ ? tr("&Ride session %1 again").arg(next.session_ordinal)
@@ -197,6 +206,7 @@ void SessionsPage::showSession(int ordinal) {
     const auto& done = r.sessions[static_cast<size_t>(ordinal - 1)];
     const int trace = chart_->addTrace(tr("session %1").arg(ordinal));
     for (const auto& s : done.recording.samples) chart_->addPoint(trace, s.time_s, s.cadence_rpm);
+    chart_->flush();
     status_->setText(tr("Session %1: mean %2 RPM over its second half.")
                          .arg(ordinal)
                          .arg(done.mean_rpm, 0, 'f', 1));

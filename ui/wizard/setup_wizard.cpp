@@ -84,7 +84,7 @@ SetupWizard::SetupWizard(WizardConfig options, QWidget* parent) : QWizard(parent
       "QPushButton#emergencyStop:disabled { background: #9e7b7b; color: #eeeeee; }");
   estop_note_ = new QLabel(side);
   estop_note_->setWordWrap(true);
-  release_ = new QPushButton(tr("Re&lease stop"), side);
+  release_ = new QPushButton(tr("Release s&top"), side);
   release_->setAccessibleName(tr("Release the emergency stop"));
   release_->setMinimumHeight(kMinControlHeight);
   sl->addWidget(estop_);

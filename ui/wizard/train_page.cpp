@@ -29,7 +29,7 @@ TrainPage::TrainPage(WizardState& state, QWidget* parent) : WizardPage(state, pa
   ml->addWidget(three_);
   auto* purpose = new QGroupBox(tr("What the cycling is for"), choices_);
   auto* pl = new QVBoxLayout(purpose);
-  speed_ = new QRadioButton(tr("&Speed: pedal as fast as possible"), purpose);
+  speed_ = new QRadioButton(tr("Spee&d: pedal as fast as possible"), purpose);
   endurance_ = new QRadioButton(tr("&Endurance: pedal longer with less stimulation"), purpose);
   endurance_->setChecked(true);
   pl->addWidget(speed_);
@@ -141,7 +141,7 @@ void TrainPage::initializePage() {
            "you can cancel at any time."));
     choices_->setEnabled(true);
     start_->setEnabled(!state_.busy());
-    start_->setFocus();
+    focusLater(start_);
   } else {
     showResult();
   }
@@ -198,6 +198,7 @@ void TrainPage::showResult() {
          ++k) {
       chart_->addTest(r.training.test_episodes[k], r.training.test_returns[k]);
     }
+    chart_->flush();
   }
   status_->setText("<b>" + tr("Your pattern is ready.") + "</b><br>" +
                    patternText(r.model_based).toHtmlEscaped().replace('\n', "<br>"));

@@ -42,7 +42,7 @@ WelcomePage::WelcomePage(WizardState& state, QWidget* parent) : WizardPage(state
          "the tricycle. Everything you do is saved as you go: you can close the window at "
          "any time and continue later."));
   auto* layout = new QVBoxLayout(this);
-  new_ = new QRadioButton(tr("&New rider"), this);
+  new_ = new QRadioButton(tr("Ne&w rider"), this);
   new_->setAccessibleName(tr("Start a new rider"));
   name_ = new QLineEdit(this);
   name_->setPlaceholderText(tr("Rider's name"));
@@ -104,7 +104,7 @@ void WelcomePage::refreshList() {
 void WelcomePage::initializePage() {
   refreshList();
   error_->clear();
-  name_->setFocus();
+  focusLater(name_);
 }
 
 bool WelcomePage::isComplete() const {

@@ -4,6 +4,7 @@
 #include <QAbstractSpinBox>
 #include <QComboBox>
 #include <QLineEdit>
+#include <QTimer>
 
 #include "session/rig_ports.h"
 
@@ -63,6 +64,12 @@ QString channelName(int channel) {
   const auto group = static_cast<fes::MuscleGroup>(channel % fes::kMuscleGroupCount);
   return leg == 0 ? QWizardPage::tr("%1, right leg").arg(muscleName(group))
                   : QWizardPage::tr("%1, left leg").arg(muscleName(group));
+}
+
+void focusLater(QWidget* widget) {
+  QTimer::singleShot(0, widget, [widget] {
+    if (widget->isVisible() && widget->isEnabled()) widget->setFocus(Qt::OtherFocusReason);
+  });
 }
 
 WizardPage::WizardPage(WizardState& state, QWidget* parent) : QWizardPage(parent), state_(state) {}

@@ -36,6 +36,9 @@ QLabel* makeText(const QString& text, QWidget* parent = nullptr);
 // "Muscle (right leg)" for a stimulation channel.
 QString channelName(int channel);
 QString muscleName(fes::MuscleGroup group);
+// Gives `widget` the keyboard focus once the page is shown (QWizard moves the focus while
+// it switches pages, after initializePage).
+void focusLater(QWidget* widget);
 
 class WizardPage : public QWizardPage {
   Q_OBJECT

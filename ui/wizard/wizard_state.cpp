@@ -208,7 +208,7 @@ bool WizardState::buildRig(const RigChoice& choice, QString* error) {
     *error = QString::fromStdString(rig.error());
     return false;
   }
-  rig.value()->setRealTime(choice.real_time && !options_.test_budget);
+  rig.value()->setRealTime(choice.real_time);
   rig_ = std::move(rig).value();
   return true;
 }
@@ -224,7 +224,7 @@ bool WizardState::setRigChoice(const RigChoice& choice, QString* error) {
       rig_choice_->stimulation.max_current_mA == choice.stimulation.max_current_mA &&
       rig_choice_->stimulation.pulse_width_us == choice.stimulation.pulse_width_us &&
       rig_choice_->stimulation.frequency_Hz == choice.stimulation.frequency_Hz) {
-    rig_->setRealTime(choice.real_time && !options_.test_budget);
+    rig_->setRealTime(choice.real_time);
   } else if (!buildRig(choice, error)) {
     return false;
   }

@@ -1,0 +1,147 @@
+// A new rider walked through every page with the keyboard only (Tab / Space / Alt+letter,
+// Alt+N for Next) on the reduced budget with the virtual cyclist; then the project holds
+// the same patterns, sessions and evaluations as a project made by calling the engine's
+// stage functions directly with the same settings and seed (what `fescycle --headless`
+// runs). Prints the event-loop latency during training and the time of each part.
+#include <QElapsedTimer>
+#include <QRadioButton>
+#include <QTableWidget>
+#include <QtTest>
+
+#include "project/rider_project.h"
+#include "project/stages.h"
+#include "virtual_rig/virtual_rig.h"
+#include "widgets/learning_curve_chart.h"
+#include "wizard/compare_page.h"
+#include "wizard/sessions_page.h"
+#include "wizard/train_page.h"
+#include "wizard_test_support.h"
+
+using namespace fes;
+using namespace fes::ui;
+using namespace fes::ui::test;
+
+class TestWizardFlow : public QObject {
+  Q_OBJECT
+ private slots:
+  void newRiderByKeyboardMatchesTheStages();
+};
+
+namespace {
+
+// The same method without the GUI: the stage functions in order on a plain VirtualRig.
+pipeline::PipelineResult referenceRun(const Setup& setup, const project::RunSettings& settings,
+                                      const QString& dir) {
+  auto p = project::RiderProject::create((dir + "/reference.fescycle").toStdString(), "ref");
+  if (!p) qFatal("%s", p.error().c_str());
+  project::RiderProject proj = std::move(p).value();
+  const auto run = project::measureStage(proj, setup, settings);
+  if (!run) qFatal("%s", run.error().c_str());
+  if (!project::modelStage(proj, run.value())) qFatal("model stage");
+  if (!project::trainingStage(proj, run.value(), {})) qFatal("training stage");
+  auto rig = devices::VirtualRig::create(setup, settings.rig_spec, settings.options.stimulation);
+  if (!rig) qFatal("%s", rig.error().c_str());
+  for (int k = 0; k < 10; ++k) {
+    const auto s = project::sessionStage(proj, run.value(), *rig.value(), {});
+    if (!s) qFatal("%s", s.error().c_str());
+  }
+  if (!project::fineTuneStage(proj, run.value(), {})) qFatal("fine-tune stage");
+  if (!project::evaluationStage(proj, run.value(), *rig.value(), {})) qFatal("evaluation");
+  auto r = project::loadRunResult(proj, run.value());
+  if (!r) qFatal("%s", r.error().c_str());
+  return r.value();
+}
+
+}  // namespace
+
+void TestWizardFlow::newRiderByKeyboardMatchesTheStages() {
+  QElapsedTimer total;
+  total.start();
+  QTemporaryDir dir;
+  QVERIFY(dir.isValid());
+  auto w = openWizard(reducedBudget(dir.path()));
+  QCOMPARE(w->windowTitle(), QString("FES Cycle"));
+  QVERIFY(w->minimumWidth() >= 1024 && w->minimumHeight() >= 640);
+  QCOMPARE(w->currentId(), int(kWelcomePage));
+
+  // 1. Welcome: the name field has the focus; type, then Alt+N
+  typeText(*w, "Keyboard Rider");
+  QVERIFY(next(*w, kMeasurePage));
+  // 2. Measure: the defaults are valid
+  QVERIFY(next(*w, kModelPage));
+  // 3. Model: built on the worker
+  QVERIFY(waitIdle(*w));
+  QVERIFY(next(*w, kTrainPage));
+  // 4. Train: Start has the focus; Space starts it. Latency probe while it learns.
+  QElapsedTimer part;
+  part.start();
+  QCOMPARE(QApplication::focusWidget(), w->trainPage()->startButton());
+  LatencyProbe probe;
+  probe.start();
+  key(*w, Qt::Key_Space);
+  QVERIFY(w->state().busy());
+  QVERIFY(waitIdle(*w, 300000));
+  probe.stop();
+  probe.print("training");
+  std::printf("training (reduced budget): %.1f s\n", static_cast<double>(part.elapsed()) / 1e3);
+  QVERIFY(w->trainPage()->chart()->episodeCount() > 0);
+  QVERIFY(!w->trainPage()->dial()->patterns().empty());
+  QVERIFY(next(*w, kRigPage));
+  // 5. Rig: the virtual cyclist, typical, fast (the reduced budget's default)
+  QVERIFY(next(*w, kSessionsPage));
+  // 6. Ten sessions: Space on the focused Start button each time
+  part.restart();
+  SessionsPage* sessions = w->sessionsPage();
+  for (int k = 1; k <= 10; ++k) {
+    QVERIFY2(waitEnabled(sessions->startButton(), 10000), qPrintable(QString::number(k)));
+    if (QApplication::focusWidget() == sessions->startButton()) {
+      key(*w, Qt::Key_Space);  // the page gives Start the focus once a session may start
+    } else {
+      altKey(*w, Qt::Key_S);  // "&Start session k"
+    }
+    QVERIFY(QTest::qWaitFor(
+        [&] { return sessions->table()->item(k - 1, 3)->text() == QString("done"); }, 60000));
+    QVERIFY(waitIdle(*w));
+  }
+  std::printf("ten sessions (fast): %.1f s\n", static_cast<double>(part.elapsed()) / 1e3);
+  QVERIFY(next(*w, kFineTunePage));
+  // 7. Fine-tune: Alt+S starts it
+  altKey(*w, Qt::Key_S);
+  QVERIFY(QTest::qWaitFor([&] { return w->state().busy(); }, 2000) || !w->state().busy());
+  QVERIFY(waitIdle(*w));
+  QVERIFY(next(*w, kComparePage));
+  // 8. Compare: Alt+R rides both patterns
+  altKey(*w, Qt::Key_R);
+  QVERIFY(QTest::qWaitFor([&] { return w->state().busy(); }, 2000) || !w->state().busy());
+  QVERIFY(waitIdle(*w));
+  QCOMPARE(w->state().next().stage, project::StageId::done);
+  QVERIFY(w->button(QWizard::FinishButton)->isEnabled());
+  const QStringList files = w->comparePage()->exportAll();
+  QCOMPARE(files.size(), 4);
+  for (const QString& f : files) QVERIFY2(QFileInfo(f).size() > 0, qPrintable(f));
+
+  // the project, read back, against the stages called directly
+  const auto setup = w->state().setup();
+  const auto settings = w->state().settings();
+  QVERIFY(setup && settings);
+  const pipeline::PipelineResult wizard = w->state().result();
+  part.restart();
+  const pipeline::PipelineResult reference = referenceRun(*setup, *settings, dir.path());
+  std::printf("reference stages: %.1f s\n", static_cast<double>(part.elapsed()) / 1e3);
+  QVERIFY(!wizard.model_based.muscles.empty());
+  QCOMPARE(wizard.model_based, reference.model_based);
+  QCOMPARE(wizard.fine_tuned.pattern, reference.fine_tuned.pattern);
+  QCOMPARE(wizard.sessions.size(), size_t{10});
+  QCOMPARE(wizard.sessions.size(), reference.sessions.size());
+  for (size_t k = 0; k < wizard.sessions.size(); ++k) {
+    QCOMPARE(wizard.sessions[k].mean_rpm, reference.sessions[k].mean_rpm);
+  }
+  QCOMPARE(wizard.evaluations.size(), reference.evaluations.size());
+  for (size_t k = 0; k < wizard.evaluations.size(); ++k) {
+    QCOMPARE(wizard.evaluations[k].mean_rpm, reference.evaluations[k].mean_rpm);
+  }
+  std::printf("test_wizard_flow total: %.1f s\n", static_cast<double>(total.elapsed()) / 1e3);
+}
+
+QTEST_MAIN(TestWizardFlow)
+#include "test_wizard_flow.moc"

@@ -1,0 +1,125 @@
+// Each page's validation, on the real widgets: Welcome needs a name; a bad measurement
+// shows the engine's own message (validateSetup), marks the failing crank angle and blocks
+// Next, a correct one enables it; the Rig page's spin boxes cannot exceed the safety
+// limits; the work pages' Next stays disabled until their stage is done.
+#include <QDoubleSpinBox>
+#include <QtTest>
+
+#include "safety/safety_limits.h"
+#include "widgets/rig_view.h"
+#include "wizard/measure_page.h"
+#include "wizard/rig_page.h"
+#include "wizard/welcome_page.h"
+#include "wizard_test_support.h"
+
+using namespace fes;
+using namespace fes::ui;
+using namespace fes::ui::test;
+
+class TestWizardValidation : public QObject {
+  Q_OBJECT
+ private slots:
+  void init();
+  void cleanup() { w_.reset(); }
+  void welcomeNeedsAName();
+  void measureShowsTheEnginesMessageAndBlocksNext();
+  void measureOutOfRangeShowsTheField();
+  void rigLimitsCannotBeExceeded();
+  void workPagesWaitForTheirStage();
+
+ private:
+  QTemporaryDir dir_;
+  std::unique_ptr<SetupWizard> w_;
+};
+
+void TestWizardValidation::init() { w_ = openWizard(reducedBudget(dir_.path())); }
+
+void TestWizardValidation::welcomeNeedsAName() {
+  QVERIFY(!nextButton(*w_)->isEnabled());
+  typeText(*w_, "   ");
+  QVERIFY(!nextButton(*w_)->isEnabled());
+  typeText(*w_, "Sam");
+  QVERIFY(nextButton(*w_)->isEnabled());
+}
+
+void TestWizardValidation::measureShowsTheEnginesMessageAndBlocksNext() {
+  typeText(*w_, "Sam");
+  QVERIFY(next(*w_, kMeasurePage));
+  MeasurePage* m = w_->measurePage();
+  QVERIFY(nextButton(*w_)->isEnabled());
+  // keyboard: the first field has the focus; select it and type a seat far too far back
+  QDoubleSpinBox* horizontal = m->field("crank_to_hip_horizontal_m");
+  QCOMPARE(QApplication::focusWidget(), horizontal);
+  key(*w_, Qt::Key_A, Qt::ControlModifier);
+  typeText(*w_, "95");
+  QCOMPARE(horizontal->value(), 95.0);
+  Setup bad = m->setup();
+  const QString engine = QString::fromStdString(validateSetup(bad, "measurements"));
+  QVERIFY(!engine.isEmpty());
+  QVERIFY(engine.contains("crank angle"));
+  QCOMPARE(m->problem(), engine);
+  QVERIFY2(m->messageLabel()->text().contains(engine.toHtmlEscaped()),
+           qPrintable(m->messageLabel()->text()));
+  QVERIFY(m->messageLabel()->text().contains("move the seat closer"));
+  QVERIFY(m->rigView()->failureAngle().has_value());
+  QVERIFY(!nextButton(*w_)->isEnabled());
+  // back to a good value: valid, Next enabled, no mark
+  key(*w_, Qt::Key_A, Qt::ControlModifier);
+  typeText(*w_, "70");
+  QVERIFY(m->problem().isEmpty());
+  QVERIFY(!m->rigView()->failureAngle().has_value());
+  QVERIFY(nextButton(*w_)->isEnabled());
+}
+
+void TestWizardValidation::measureOutOfRangeShowsTheField() {
+  typeText(*w_, "Sam");
+  QVERIFY(next(*w_, kMeasurePage));
+  MeasurePage* m = w_->measurePage();
+  m->field("crank_arm_m")->setValue(50.0);  // 50 cm: a typing error
+  QVERIFY(m->problem().contains("crank_arm_m = 0.5 is outside the allowed range [0.08, 0.22]"));
+  QVERIFY(!nextButton(*w_)->isEnabled());
+  m->field("crank_arm_m")->setValue(17.0);
+  QVERIFY(m->problem().isEmpty());
+  QVERIFY(nextButton(*w_)->isEnabled());
+}
+
+void TestWizardValidation::rigLimitsCannotBeExceeded() {
+  RigPage* rig = w_->rigPage();
+  const devices::SafetyLimits limits;
+  for (int c = 0; c < session::kStimulationChannels; ++c) {
+    QDoubleSpinBox* box = rig->currentBox(c);
+    box->setValue(1000.0);
+    QCOMPARE(box->value(), std::min(limits.max_current_mA[static_cast<size_t>(c)],
+                                    devices::kDeviceMaxCurrent_mA));
+    QVERIFY(box->minimumHeight() >= kMinControlHeight);
+    QVERIFY(!box->accessibleName().isEmpty());
+  }
+  const RigChoice choice = rig->choice();
+  QVERIFY(choice.stimulation.pulse_width_us <= limits.max_pulse_width_us);
+  QVERIFY(choice.stimulation.frequency_Hz >= limits.min_frequency_Hz);
+  QVERIFY(choice.stimulation.frequency_Hz <= limits.max_frequency_Hz);
+  // the safety layer enforces the user's maxima too
+  const devices::SafetyLimits enforced = WizardState::limitsFor(choice);
+  QVERIFY(devices::validateSafetyLimits(enforced).empty());
+  // the real-device choice is listed, greyed out
+  bool saw_devices = false;
+  for (auto* radio : rig->findChildren<QRadioButton*>()) {
+    if (radio->objectName() == "devices") {
+      saw_devices = true;
+      QVERIFY(!radio->isEnabled());
+    }
+  }
+  QVERIFY(saw_devices);
+}
+
+void TestWizardValidation::workPagesWaitForTheirStage() {
+  typeText(*w_, "Sam");
+  QVERIFY(next(*w_, kMeasurePage));
+  QVERIFY(next(*w_, kModelPage));
+  QVERIFY(waitIdle(*w_));
+  QVERIFY(next(*w_, kTrainPage));
+  QVERIFY(!nextButton(*w_)->isEnabled());  // nothing learned yet
+}
+
+QTEST_MAIN(TestWizardValidation)
+#include "test_wizard_validation.moc"

@@ -1,0 +1,107 @@
+#pragma once
+// Helpers shared by the wizard's QtTests (tests/ui/test_wizard_*.cpp, test_estop.cpp):
+// a wizard on a temporary projects folder with the reduced budget, keyboard input to the
+// focused widget, and waiting for the worker.
+#include <QAbstractButton>
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QTimer>
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "wizard/setup_wizard.h"
+#include "wizard/wizard_config.h"
+
+namespace fes::ui::test {
+
+inline WizardConfig reducedBudget(const QString& projects_dir) {
+  WizardConfig c;
+  c.projects_dir = projects_dir;
+  c.test_budget = true;
+  c.seed = 1;
+  return c;
+}
+
+inline std::unique_ptr<SetupWizard> openWizard(const WizardConfig& config) {
+  auto w = std::make_unique<SetupWizard>(config);
+  w->show();
+  w->activateWindow();
+  if (!QTest::qWaitForWindowActive(w.get())) QTest::qWait(50);
+  QTest::qWait(20);  // the first page's focus is given after it is shown
+  return w;
+}
+
+// A key to whatever has the keyboard focus (as a person typing), else to the window.
+inline void key(QWidget& window, Qt::Key k, Qt::KeyboardModifiers m = Qt::NoModifier) {
+  QWidget* target = QApplication::focusWidget() ? QApplication::focusWidget() : &window;
+  QTest::keyClick(target, k, m);
+}
+inline void altKey(QWidget& window, Qt::Key k) { key(window, k, Qt::AltModifier); }
+inline void typeText(QWidget& window, const QString& text) {
+  QWidget* target = QApplication::focusWidget() ? QApplication::focusWidget() : &window;
+  QTest::keyClicks(target, text);
+}
+
+inline bool waitIdle(SetupWizard& w, int timeout_ms = 120000) {
+  return QTest::qWaitFor([&] { return !w.state().busy(); }, timeout_ms);
+}
+inline bool waitEnabled(QAbstractButton* b, int timeout_ms = 120000) {
+  return QTest::qWaitFor([&] { return b->isEnabled(); }, timeout_ms);
+}
+inline QAbstractButton* nextButton(SetupWizard& w) { return w.button(QWizard::NextButton); }
+
+// Alt+N once Next is enabled; true when the wizard then shows page `expected`.
+inline bool next(SetupWizard& w, int expected) {
+  if (!waitEnabled(nextButton(w), 20000)) return false;
+  altKey(w, Qt::Key_N);
+  const bool there = QTest::qWaitFor([&] { return w.currentId() == expected; }, 5000);
+  QTest::qWait(30);  // the page gives its focus once shown
+  return there;
+}
+
+// Event-loop latency: a 10-ms QTimer and how late each tick came.
+class LatencyProbe {
+ public:
+  LatencyProbe() {
+    timer_.setTimerType(Qt::PreciseTimer);
+    timer_.setInterval(10);
+    QObject::connect(&timer_, &QTimer::timeout, [this] {
+      const qint64 now = clock_.nsecsElapsed();
+      if (last_ >= 0) lateness_ms_.push_back(static_cast<double>(now - last_) / 1e6 - 10.0);
+      last_ = now;
+    });
+  }
+  void start() {
+    clock_.start();
+    last_ = -1;
+    timer_.start();
+  }
+  void stop() { timer_.stop(); }
+  double percentile(double p) const {
+    if (lateness_ms_.empty()) return 0.0;
+    std::vector<double> v = lateness_ms_;
+    std::sort(v.begin(), v.end());
+    const auto k = static_cast<size_t>(p * static_cast<double>(v.size() - 1));
+    return std::max(0.0, v[k]);
+  }
+  void print(const char* what) const {
+    std::printf(
+        "%s: event-loop lateness of a 10-ms timer over %zu ticks: p50 %.2f ms, p99 %.2f "
+        "ms, max %.2f ms (goal p99 <= 50 ms)\n",
+        what, lateness_ms_.size(), percentile(0.5), percentile(0.99), percentile(1.0));
+    std::fflush(stdout);
+  }
+  size_t ticks() const { return lateness_ms_.size(); }
+
+ private:
+  QTimer timer_;
+  QElapsedTimer clock_;
+  qint64 last_ = -1;
+  std::vector<double> lateness_ms_;
+};
+
+}  // namespace fes::ui::test
