@@ -4,7 +4,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <optional>
 #include <vector>
 
@@ -18,6 +21,7 @@
 #include "pipeline_cli_options.h"
 #include "png_export.h"
 #include "progress_bar.h"
+#include "project/approved_base.h"
 #include "project/run_settings_json.h"
 #include "project/stages.h"
 #include "resource_paths.h"
@@ -183,6 +187,48 @@ Result<double> runStages(project::RiderProject& p, store::RowId run, session::Se
   return model_s;
 }
 
+// report.json of a run whose sessions varied an approved pattern gets "approved_base": the
+// pattern, the approval (who, when, checksum). Absent for a run without one.
+Result<bool> noteApprovedBase(const project::RiderProject& p, store::RowId run,
+                              const std::string& out_dir) {
+  auto settings = p.runSettings(run);
+  if (!settings) return Error{settings.error()};
+  if (!settings->base_pattern_id) return true;
+  const std::string path = (std::filesystem::path(out_dir) / "report.json").string();
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::ordered_json report;
+  try {
+    report = nlohmann::ordered_json::parse(text.str());
+  } catch (const std::exception& e) {
+    return Error{path + ": " + e.what()};
+  }
+  nlohmann::ordered_json base;
+  base["pattern_id"] = *settings->base_pattern_id;
+  auto pattern = p.store().loadPattern(*settings->base_pattern_id);
+  if (!pattern) return Error{pattern.error()};
+  base["pattern_name"] = pattern->record.pattern.name;
+  base["used_for_sessions"] = true;
+  if (settings->base_approval_id) {
+    auto approvals = p.store().approvals();
+    if (!approvals) return Error{approvals.error()};
+    for (const auto& a : approvals.value()) {
+      if (a.id != *settings->base_approval_id) continue;
+      base["approval_id"] = a.id;
+      base["therapist"] = a.record.therapist;
+      base["approved_at"] = a.record.approved_at;
+      base["note"] = a.record.note;
+      base["checksum_fnv1a64"] = a.record.checksum;
+    }
+  }
+  report["approved_base"] = base;
+  std::ofstream out(path, std::ios::trunc);
+  out << report.dump(2) << "\n";
+  if (!out) return Error{"cannot write " + path};
+  return true;
+}
+
 }  // namespace
 
 int runHeadlessCommand(const QStringList& arguments) {
@@ -256,6 +302,15 @@ int runHeadlessCommand(const QStringList& arguments) {
   std::cerr << "fescycle: setup '" << setup->name << "', " << options.muscles << " muscles, seed "
             << options.seed << ", rider: " << rig.value()->describe() << "\n";
   std::cerr << "fescycle: " << session.how << "\n";
+  // schema 3: a run started while a pattern is approved varies that pattern in its sessions
+  auto base_text = project::runBaseText(session.project, session.run);
+  if (!base_text) return failure(base_text.error());
+  if (!base_text->empty()) {
+    std::cerr << "fescycle: " << base_text.value() << "\n";
+  } else if (auto unused = project::approvedBase(session.project, settings);
+             unused && !unused->pattern_id && !unused->message.empty()) {
+    std::cerr << "fescycle: " << unused->message << "\n";
+  }
 
   const auto ran = runStages(session.project, session.run, *rig.value());
   if (!ran) return failure(ran.error());
@@ -286,6 +341,12 @@ int runHeadlessCommand(const QStringList& arguments) {
     std::cerr << "fescycle: " << written.error() << " (no report file written; the project "
               << "database keeps every completed stage)\n";
     return kExitFailure;
+  }
+  if (!base_text->empty()) {
+    if (auto noted = noteApprovedBase(session.project, session.run, out_dir); !noted) {
+      return failure(noted.error());
+    }
+    std::printf("approved pattern: %s\n", base_text->c_str());
   }
   const pipeline::PipelineResult& r = result.value();
   std::printf("model-based pattern: %s\n", windowsText(r.model_based).c_str());

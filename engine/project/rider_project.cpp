@@ -154,7 +154,7 @@ Result<Setup> RiderProject::runSetup(store::RowId run) const {
 
 Result<store::RowId> RiderProject::addNote(const std::string& author, const std::string& text,
                                            std::optional<store::RowId> pattern_id) {
-  return store_.insertNote({author, text, pattern_id, std::nullopt});
+  return store_.insertNote({author, text, pattern_id, std::nullopt, std::nullopt});
 }
 
 std::vector<ProjectSummary> listProjects(const std::string& folder,

@@ -40,6 +40,10 @@ struct RunSettings {
   pipeline::PipelineOptions options;  // progress / cancel are ignored
   std::string rig_spec = "typical";   // virtual cyclist profile or seed; "device:<name>" later
   std::string label = "wizard";       // "headless", "wizard"
+  // Schema 3: the therapist-approved pattern the run's sessions vary instead of the run's
+  // model-based one (engine/approval/approval.h); set when the run starts, from the
+  // project's active approval, and kept with the run. Empty: the model-based pattern.
+  std::optional<store::RowId> base_pattern_id, base_approval_id;
 };
 
 // The rider as the wizard's Welcome page lists them.

@@ -69,10 +69,11 @@ Result<StageOutcome> sessionStage(RiderProject& project, store::RowId run, sessi
   auto rows = rowsAt(project, run, StageId::session, &at);
   if (!rows) return Error{rows.error()};
   store::Store& db = project.store();
-  auto model_based = modelBasedOf(db, rows.value());
-  if (!model_based) return Error{model_based.error()};
+  // the sessions vary the run's base: the approved pattern when the run began with one
+  auto base = detail::sessionBaseOf(db, rows.value());
+  if (!base) return Error{base.error()};
   const pipeline::PipelineOptions options = detail::stageOptions(rows->settings, context);
-  auto plan = pipeline::plannedSessions(options, model_based->record.pattern);
+  auto plan = pipeline::plannedSessions(options, base->record.pattern);
   if (!plan) return Error{plan.error()};
   const int k = at.session_ordinal;
   if (k < 1 || k > static_cast<int>(plan->size())) {
@@ -96,10 +97,10 @@ Result<StageOutcome> sessionStage(RiderProject& project, store::RowId run, sessi
   auto done = detail::commitStage(
       db, {run, "session", k, wall_s, summary, std::nullopt},
       [&]() -> Result<std::optional<store::RowId>> {
-        store::RowId pattern_id = model_based->id;
-        if (!(planned.pattern == model_based->record.pattern)) {
+        store::RowId pattern_id = base->id;
+        if (!(planned.pattern == base->record.pattern)) {
           auto id = db.insertPattern(
-              {planned.pattern, store::PatternOrigin::session_variant, model_based->id});
+              {planned.pattern, store::PatternOrigin::session_variant, base->id});
           if (!id) return Error{id.error()};
           pattern_id = id.value();
         }

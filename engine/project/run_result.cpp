@@ -59,7 +59,13 @@ Result<pipeline::PipelineResult> loadRunResult(const RiderProject& project, stor
     }
   }
   if (!rows.sessions.empty()) {
-    auto plan = pipeline::plannedSessions(rows.settings.options, r.model_based);
+    Pattern base = r.model_based;
+    if (rows.settings.base_pattern_id) {  // schema 3: the sessions varied an approved pattern
+      auto approved = db.loadPattern(*rows.settings.base_pattern_id);
+      if (!approved) return Error{approved.error()};
+      base = approved->record.pattern;
+    }
+    auto plan = pipeline::plannedSessions(rows.settings.options, base);
     if (!plan) return Error{plan.error()};
     for (const auto& [ordinal, session_id] : rows.sessions) {
       auto stored = db.loadSession(session_id);

@@ -118,4 +118,13 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+Result<store::StoredPattern> sessionBaseOf(const store::Store& db, const RunRows& rows) {
+  if (rows.settings.base_pattern_id) return db.loadPattern(*rows.settings.base_pattern_id);
+  if (!rows.sac_id) return Error{db.path() + ": the run has no SAC training yet"};
+  auto sac = db.loadTrainingRun(*rows.sac_id);
+  if (!sac) return Error{sac.error()};
+  if (!sac->produced_pattern_id) return Error{db.path() + ": the SAC training has no pattern"};
+  return db.loadPattern(*sac->produced_pattern_id);
+}
+
 }  // namespace fes::project::detail

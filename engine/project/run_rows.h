@@ -22,6 +22,11 @@ struct RunRows {
 };
 
 [[nodiscard]] Result<RunRows> readRunRows(const store::Store& db, store::RowId run);
+// The pattern the run's sessions vary: the approved base of its settings when it has one
+// (schema 3), else the model-based pattern of its SAC training (which must be done).
+[[nodiscard]] Result<store::StoredPattern> sessionBaseOf(const store::Store& db,
+                                                         const RunRows& rows);
+
 // Where the run resumes, from its rows.
 NextStage nextOf(const RunRows& rows);
 

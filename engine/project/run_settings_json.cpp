@@ -82,6 +82,9 @@ Json runObject(const RunSettings& s) {
   j["evaluation_rest_s"] = o.evaluation_rest_s;
   j["evaluation_start_crank_deg"] = o.evaluation_start_crank_deg;
   j["emg_pattern"] = o.emg_pattern ? Json::parse(toJson(*o.emg_pattern)) : Json(nullptr);
+  // schema 3, only when set (a run without an approved base is stored as before)
+  if (s.base_pattern_id) j["base_pattern_id"] = *s.base_pattern_id;
+  if (s.base_approval_id) j["base_approval_id"] = *s.base_approval_id;
   return j;
 }
 
@@ -172,6 +175,10 @@ Result<RunSettings> runSettingsFromJson(const std::string& text, const std::stri
       if (!pattern) return Error{pattern.error()};
       o.emg_pattern = std::move(pattern).value();
     }
+    if (j.contains("base_pattern_id")) s.base_pattern_id = get("base_pattern_id").get<store::RowId>();
+    if (j.contains("base_approval_id")) {
+      s.base_approval_id = get("base_approval_id").get<store::RowId>();
+    }
   } catch (const std::exception& e) {
     return Error{where + ": settings: " + field + ": " + e.what()};
   }
@@ -182,6 +189,8 @@ std::string firstSettingDifference(const RunSettings& stored, const RunSettings&
   const Json a = runObject(stored), b = runObject(given);
   for (auto it = a.begin(); it != a.end(); ++it) {
     if (it.key() == "label") continue;  // who started it, not how the method runs
+    // the approved base comes from the project when the run starts, not from the caller
+    if (it.key() == "base_pattern_id" || it.key() == "base_approval_id") continue;
     const Json& other = b.at(it.key());
     if (it.value() != other) {
       return it.key() + ": " + it.value().dump() + " in the project, " + other.dump() + " given";

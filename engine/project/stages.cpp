@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "pipeline/run_settings.h"
+#include "project/approved_base.h"
 #include "project/run_rows.h"
 #include "project/training_summary.h"
 
@@ -37,7 +38,15 @@ Result<NextStage> nextStage(const RiderProject& project, store::RowId run) {
 
 Result<store::RowId> measureStage(RiderProject& project, const Setup& setup,
                                   const RunSettings& settings) {
-  return project.startRun(setup, settings);
+  if (settings.base_pattern_id) return project.startRun(setup, settings);
+  // schema 3: a new run's sessions vary the therapist-approved pattern when there is one
+  auto base = approvedBase(project, settings);
+  if (!base) return Error{base.error()};
+  if (!base->pattern_id) return project.startRun(setup, settings);
+  RunSettings with_base = settings;
+  with_base.base_pattern_id = base->pattern_id;
+  with_base.base_approval_id = base->approval_id;
+  return project.startRun(setup, with_base);
 }
 
 Result<CyclingModel> runModel(const RiderProject& project, store::RowId run) {

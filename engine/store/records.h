@@ -171,12 +171,41 @@ struct NoteRecord {
   std::string author;
   std::string text;
   std::optional<RowId> pattern_id, pipeline_run_id;
+  std::optional<RowId> session_id;  // schema 3: the session it is about
 };
 
 struct StoredNote {
   RowId id = 0;
   std::string created_at;
   NoteRecord record;
+};
+
+// --- schema 3: the therapist's workspace ---
+
+// A therapist's sign-off of a pattern: kept for ever; a revocation only adds who and when.
+struct ApprovalRecord {
+  RowId pattern_id = 0;
+  std::string therapist;
+  std::string note;
+  std::string checksum;     // FNV-1a-64 of the pattern's stored pattern_json, 16 hex digits
+  std::string approved_at;  // ISO-8601 UTC; empty: now (set by SQLite)
+};
+
+struct StoredApproval {
+  RowId id = 0;
+  std::string created_at;
+  ApprovalRecord record;
+  std::optional<std::string> revoked_at, revoked_by;
+  std::string revoke_note;
+  [[nodiscard]] bool active() const { return !revoked_at.has_value(); }
+};
+
+// A therapist's edit: its patterns row (origin manual, parent = the edited pattern) and
+// who made it with which stimulation settings (engine/approval/stimulation_settings.h JSON).
+struct PatternEditRecord {
+  RowId pattern_id = 0;
+  std::string therapist;
+  std::string stimulation_json = "{}";
 };
 
 }  // namespace fes::store

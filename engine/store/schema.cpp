@@ -203,6 +203,55 @@ CREATE INDEX notes_pattern_id ON notes(pattern_id);
 CREATE INDEX notes_pipeline_run_id ON notes(pipeline_run_id);
 )sql";
 
+// Version 3: the therapist's workspace (ui/therapist/, engine/approval/). Approvals of a
+// pattern (who, when, a note and the FNV-1a-64 checksum of the approved pattern_json) that
+// are never deleted: a revocation fills revoked_at / revoked_by and nothing else may change;
+// at most one approval is active (not revoked) at a time. The therapist's edits: a patterns
+// row (origin 'manual', parent = the edited pattern; the origin CHECK of version 1 cannot be
+// widened without rebuilding a referenced table) with a pattern_edits row naming the
+// therapist and the stimulation settings (per channel current, pulse width, frequency;
+// per muscle edge ramp) chosen within the safety limits. Notes may name a session.
+constexpr std::string_view kVersion3 = R"sql(
+CREATE TABLE pattern_approvals (
+  id INTEGER PRIMARY KEY,
+  )sql" FES_CREATED_AT R"sql(,
+  pattern_id INTEGER NOT NULL REFERENCES patterns(id),
+  therapist TEXT NOT NULL CHECK (length(trim(therapist)) > 0),
+  approved_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  note TEXT NOT NULL DEFAULT '',
+  checksum TEXT NOT NULL CHECK (length(checksum) = 16),
+  revoked_at TEXT,
+  revoked_by TEXT,
+  revoke_note TEXT NOT NULL DEFAULT '',
+  CHECK ((revoked_at IS NULL) = (revoked_by IS NULL))
+);
+CREATE INDEX pattern_approvals_pattern_id ON pattern_approvals(pattern_id);
+CREATE UNIQUE INDEX pattern_approvals_one_active ON pattern_approvals(revoked_at IS NULL)
+  WHERE revoked_at IS NULL;
+CREATE TRIGGER pattern_approvals_kept BEFORE DELETE ON pattern_approvals
+BEGIN
+  SELECT RAISE(ABORT, 'pattern approvals are history: revoke, never delete');
+END;
+CREATE TRIGGER pattern_approvals_revoke_only BEFORE UPDATE ON pattern_approvals
+WHEN OLD.revoked_at IS NOT NULL OR NEW.id IS NOT OLD.id OR NEW.pattern_id IS NOT OLD.pattern_id
+  OR NEW.therapist IS NOT OLD.therapist OR NEW.approved_at IS NOT OLD.approved_at
+  OR NEW.note IS NOT OLD.note OR NEW.checksum IS NOT OLD.checksum
+  OR NEW.created_at IS NOT OLD.created_at
+BEGIN
+  SELECT RAISE(ABORT, 'a pattern approval can only be revoked, once');
+END;
+
+CREATE TABLE pattern_edits (
+  pattern_id INTEGER PRIMARY KEY REFERENCES patterns(id),
+  )sql" FES_CREATED_AT R"sql(,
+  therapist TEXT NOT NULL DEFAULT '',
+  stimulation_json TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(stimulation_json))
+);
+
+ALTER TABLE notes ADD COLUMN session_id INTEGER REFERENCES sessions(id);
+CREATE INDEX notes_session_id ON notes(session_id);
+)sql";
+
 #undef FES_CREATED_AT
 
 }  // namespace
@@ -217,6 +266,10 @@ const std::vector<Migration>& migrations() {
        "rider project: projects, stage completions, rig snapshots, notes; the rider of a "
        "pipeline run; training continuation",
        kVersion2},
+      {3,
+       "therapist's workspace: pattern approvals (kept, revocable), therapist edits with their "
+       "stimulation settings, notes about a session",
+       kVersion3},
   };
   return all;
 }
@@ -226,7 +279,8 @@ const std::vector<std::string_view>& tableNames() {
       "setups",        "models",        "riders",           "pipeline_runs",
       "patterns",      "training_runs", "sessions",         "session_samples",
       "transitions",   "evaluations",   "projects",         "stage_completions",
-      "rig_snapshots", "notes",         "schema_migrations"};
+      "rig_snapshots", "notes",         "pattern_approvals", "pattern_edits",
+      "schema_migrations"};
   return names;
 }
 

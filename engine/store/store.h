@@ -111,6 +111,22 @@ class Store {
   [[nodiscard]] Result<RowId> insertNote(const NoteRecord& note);
   [[nodiscard]] Result<std::vector<StoredNote>> notes() const;  // in id order
 
+  // --- schema 3: the therapist's workspace (store_approval.cpp) ---
+  // Every pattern id, in id order.
+  [[nodiscard]] Result<std::vector<RowId>> patternIds() const;
+  // The pattern_json exactly as stored (the approval checksum is taken over these bytes).
+  [[nodiscard]] Result<std::string> patternJson(RowId pattern_id) const;
+  // A new approval; refused while another approval is active (revoke it first, in the same
+  // transaction to replace it).
+  [[nodiscard]] Result<RowId> insertApproval(const ApprovalRecord& approval);
+  // Revokes an active approval (the row stays); refused when it is revoked already.
+  [[nodiscard]] Result<bool> revokeApproval(RowId approval_id, const std::string& revoked_by,
+                                            const std::string& note);
+  [[nodiscard]] Result<std::vector<StoredApproval>> approvals() const;  // in id order
+  [[nodiscard]] Result<std::optional<StoredApproval>> activeApproval() const;
+  [[nodiscard]] Result<bool> insertPatternEdit(const PatternEditRecord& edit);
+  [[nodiscard]] Result<std::optional<PatternEditRecord>> patternEdit(RowId pattern_id) const;
+
   // Several writes as one transaction (BEGIN IMMEDIATE): commit() stores all of them;
   // destroying it uncommitted rolls every one of them back. One at a time per Store; the
   // typed writes inside it keep their own all-or-nothing as savepoints.

@@ -214,13 +214,14 @@ Result<std::optional<RigSnapshot>> Store::rigSnapshot(RowId session_id) const {
 
 Result<RowId> Store::insertNote(const NoteRecord& note) {
   Statement insert(db_.get(),
-                   "INSERT INTO notes (author, text, pattern_id, pipeline_run_id) "
-                   "VALUES (?1, ?2, ?3, ?4)");
+                   "INSERT INTO notes (author, text, pattern_id, pipeline_run_id, session_id) "
+                   "VALUES (?1, ?2, ?3, ?4, ?5)");
   if (!insert.prepared()) return failure("insert note");
   insert.bind(1, note.author);
   insert.bind(2, note.text);
   insert.bind(3, note.pattern_id);
   insert.bind(4, note.pipeline_run_id);
+  insert.bind(5, note.session_id);
   if (insert.step() != SQLITE_DONE) {
     return failure("insert note by \"" + note.author + "\" (pattern " + idText(note.pattern_id) +
                    ", pipeline run " + idText(note.pipeline_run_id) + ")");
@@ -230,8 +231,8 @@ Result<RowId> Store::insertNote(const NoteRecord& note) {
 
 Result<std::vector<StoredNote>> Store::notes() const {
   Statement select(db_.get(),
-                   "SELECT id, created_at, author, text, pattern_id, pipeline_run_id FROM notes "
-                   "ORDER BY id");
+                   "SELECT id, created_at, author, text, pattern_id, pipeline_run_id, session_id "
+                   "FROM notes ORDER BY id");
   if (!select.prepared()) return failure("load notes");
   std::vector<StoredNote> rows;
   int rc = SQLITE_OK;
@@ -243,6 +244,7 @@ Result<std::vector<StoredNote>> Store::notes() const {
     row.record.text = select.columnText(3);
     row.record.pattern_id = select.columnOptionalInt64(4);
     row.record.pipeline_run_id = select.columnOptionalInt64(5);
+    row.record.session_id = select.columnOptionalInt64(6);
     rows.push_back(std::move(row));
   }
   if (rc != SQLITE_DONE) return failure("load notes");

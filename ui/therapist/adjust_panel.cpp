@@ -1,0 +1,346 @@
+#include "therapist/adjust_panel.h"
+
+#include <QCheckBox>
+#include <QDateTime>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QVBoxLayout>
+
+#include "approval/pattern_edits.h"
+#include "therapist/project_snapshot.h"
+#include "widgets/cadence_chart.h"
+#include "widgets/pattern_dial_widget.h"
+#include "widgets/widget_style.h"
+
+namespace fes::ui {
+
+namespace {
+
+QDoubleSpinBox* spin(QWidget* parent, double lo, double hi, double step, int decimals,
+                     const QString& suffix, const QString& name) {
+  auto* s = new QDoubleSpinBox(parent);
+  s->setRange(lo, hi);
+  s->setSingleStep(step);
+  s->setDecimals(decimals);
+  s->setSuffix(suffix);
+  s->setAccessibleName(name);
+  s->setMinimumHeight(44);
+  s->setKeyboardTracking(false);
+  return s;
+}
+
+QString channelName(int channel) {
+  const auto group = static_cast<MuscleGroup>(channel % kMuscleGroupCount);
+  return channel < kMuscleGroupCount ? QObject::tr("%1, right").arg(muscleDisplayName(group))
+                                     : QObject::tr("%1, left").arg(muscleDisplayName(group));
+}
+
+}  // namespace
+
+AdjustPanel::AdjustPanel(QWidget* parent) : QWidget(parent) {
+  auto* outer = new QHBoxLayout(this);
+  auto* left = new QVBoxLayout;
+  parent_label_ = new QLabel(tr("Choose a pattern on the Patterns tab and press “Adjust”."), this);
+  parent_label_->setWordWrap(true);
+  left->addWidget(parent_label_);
+  dial_ = new PatternDialWidget(this);
+  dial_->setEditable(true);
+  dial_->setAccessibleName(tr("Edited pattern dial"));
+  dial_->setMinimumSize(360, 360);
+  left->addWidget(dial_, 1);
+  comparison_ = new QLabel(this);
+  comparison_->setWordWrap(true);
+  left->addWidget(comparison_);
+  outer->addLayout(left, 3);
+
+  auto* controls = new QWidget(this);
+  auto* right = new QVBoxLayout(controls);
+  auto* name_row = new QFormLayout;
+  name_ = new QLineEdit(controls);
+  name_->setAccessibleName(tr("Name of the edited pattern"));
+  name_->setMinimumHeight(44);
+  name_row->addRow(tr("&Name:"), name_);
+  right->addLayout(name_row);
+
+  auto* windows =
+      new QGroupBox(tr("Stimulation windows (right leg; degrees of crank angle)"), controls);
+  auto* grid = new QGridLayout(windows);
+  grid->addWidget(new QLabel(tr("Muscle"), windows), 0, 0);
+  grid->addWidget(new QLabel(tr("ON"), windows), 0, 1);
+  grid->addWidget(new QLabel(tr("OFF"), windows), 0, 2);
+  grid->addWidget(new QLabel(tr("Intensity"), windows), 0, 3);
+  grid->addWidget(new QLabel(tr("Edge ramp"), windows), 0, 4);
+  for (int m = 0; m < kMuscleGroupCount; ++m) {
+    const auto group = static_cast<MuscleGroup>(m);
+    const QString muscle = muscleDisplayName(group);
+    stimulated_[m] = new QCheckBox(muscle, windows);
+    stimulated_[m]->setAccessibleName(tr("Stimulate %1").arg(muscle));
+    stimulated_[m]->setMinimumHeight(44);
+    on_[m] = spin(windows, 0, 359, 1, 0, tr("°"), tr("%1 ON angle").arg(muscle));
+    off_[m] = spin(windows, 0, 359, 1, 0, tr("°"), tr("%1 OFF angle").arg(muscle));
+    on_[m]->setWrapping(true);
+    off_[m]->setWrapping(true);
+    intensity_[m] = spin(windows, approval::kMinIntensity * 100, 100, 5, 0, tr(" %"),
+                         tr("%1 intensity").arg(muscle));
+    ramp_[m] = spin(windows, 0, 45, 1, 0, tr("°"), tr("%1 ramp at the window edges").arg(muscle));
+    ramp_[m]->setToolTip(
+        tr("Stimulation rises over the first and falls over the last degrees of "
+           "the window (stored with the pattern and exported; not yet applied "
+           "by the simulated rides)."));
+    grid->addWidget(stimulated_[m], m + 1, 0);
+    grid->addWidget(on_[m], m + 1, 1);
+    grid->addWidget(off_[m], m + 1, 2);
+    grid->addWidget(intensity_[m], m + 1, 3);
+    grid->addWidget(ramp_[m], m + 1, 4);
+    for (QDoubleSpinBox* s : {on_[m], off_[m], intensity_[m], ramp_[m]}) {
+      connect(s, &QDoubleSpinBox::valueChanged, this, [this] { fromFields(); });
+    }
+    connect(stimulated_[m], &QCheckBox::toggled, this, [this] { fromFields(); });
+  }
+  linked_ = new QCheckBox(tr("Left leg = right leg + 180° (linked)"), windows);
+  linked_->setChecked(true);
+  linked_->setEnabled(false);
+  linked_->setMinimumHeight(44);
+  linked_->setToolTip(
+      tr("The pattern format stores the right leg; the left leg always follows "
+         "it at +180°. Unlinked legs need a per-leg pattern format."));
+  grid->addWidget(linked_, kMuscleGroupCount + 1, 0, 1, 5);
+  right->addWidget(windows);
+
+  auto* stim = new QGroupBox(tr("Stimulation (bounded by the safety limits)"), controls);
+  auto* stim_grid = new QGridLayout(stim);
+  for (int c = 0; c < session::kStimulationChannels; ++c) {
+    current_[c] = spin(stim, 0, 127, 1, 0, tr(" mA"), tr("Current, %1").arg(channelName(c)));
+    stim_grid->addWidget(new QLabel(channelName(c), stim), c % kMuscleGroupCount,
+                         c < kMuscleGroupCount ? 0 : 2);
+    stim_grid->addWidget(current_[c], c % kMuscleGroupCount, c < kMuscleGroupCount ? 1 : 3);
+    connect(current_[c], &QDoubleSpinBox::valueChanged, this, [this] { fromFields(); });
+  }
+  pulse_width_ = spin(stim, 0, 500, 10, 0, tr(" µs"), tr("Pulse width"));
+  frequency_ = spin(stim, 10, 50, 1, 0, tr(" Hz"), tr("Frequency"));
+  stim_grid->addWidget(new QLabel(tr("Pulse width"), stim), kMuscleGroupCount, 0);
+  stim_grid->addWidget(pulse_width_, kMuscleGroupCount, 1);
+  stim_grid->addWidget(new QLabel(tr("Frequency"), stim), kMuscleGroupCount, 2);
+  stim_grid->addWidget(frequency_, kMuscleGroupCount, 3);
+  connect(pulse_width_, &QDoubleSpinBox::valueChanged, this, [this] { fromFields(); });
+  connect(frequency_, &QDoubleSpinBox::valueChanged, this, [this] { fromFields(); });
+  limits_label_ = new QLabel(stim);
+  limits_label_->setWordWrap(true);
+  stim_grid->addWidget(limits_label_, kMuscleGroupCount + 1, 0, 1, 4);
+  right->addWidget(stim);
+
+  auto* buttons = new QHBoxLayout;
+  undo_button_ = new QPushButton(tr("&Undo"), controls);
+  save_ = new QPushButton(tr("&Save as new pattern"), controls);
+  ride_ = new QPushButton(tr("&Ride on the model (30 s)"), controls);
+  for (QPushButton* b : {undo_button_, save_, ride_}) {
+    b->setMinimumHeight(44);
+    buttons->addWidget(b);
+  }
+  undo_button_->setShortcut(QKeySequence::Undo);
+  right->addLayout(buttons);
+  ride_label_ = new QLabel(controls);
+  ride_label_->setWordWrap(true);
+  right->addWidget(ride_label_);
+  chart_ = new CadenceChart(controls);
+  chart_->setMinimumHeight(200);
+  chart_->setAccessibleName(tr("Cadence of the ride on the model"));
+  right->addWidget(chart_, 1);
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidget(controls);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  outer->addWidget(scroll, 4);
+
+  connect(dial_, &PatternDialWidget::patternEdited, this, [this](const Pattern& p) {
+    apply({p, stim_}, true);
+  });
+  connect(undo_button_, &QPushButton::clicked, this, &AdjustPanel::undo);
+  connect(save_, &QPushButton::clicked, this, &AdjustPanel::saveRequested);
+  connect(ride_, &QPushButton::clicked, this, &AdjustPanel::rideRequested);
+  connect(name_, &QLineEdit::textEdited, this, [this] { emit modifiedChanged(isModified()); });
+  setBounds(bounds_);
+  setEnabled(false);
+  refreshFields();
+}
+
+QDoubleSpinBox* AdjustPanel::onField(MuscleGroup m) const { return on_[static_cast<int>(m)]; }
+QDoubleSpinBox* AdjustPanel::offField(MuscleGroup m) const { return off_[static_cast<int>(m)]; }
+QDoubleSpinBox* AdjustPanel::intensityField(MuscleGroup m) const {
+  return intensity_[static_cast<int>(m)];
+}
+QCheckBox* AdjustPanel::stimulatedField(MuscleGroup m) const {
+  return stimulated_[static_cast<int>(m)];
+}
+QDoubleSpinBox* AdjustPanel::currentField(int channel) const {
+  return current_[static_cast<std::size_t>(channel)];
+}
+
+void AdjustPanel::setBounds(const approval::StimulationBounds& bounds) {
+  bounds_ = bounds;
+  updating_ = true;
+  for (int c = 0; c < session::kStimulationChannels; ++c) {
+    current_[c]->setRange(0, bounds.max_current_mA[static_cast<std::size_t>(c)]);
+  }
+  pulse_width_->setRange(0, bounds.max_pulse_width_us);
+  frequency_->setRange(bounds.min_frequency_Hz, bounds.max_frequency_Hz);
+  for (QDoubleSpinBox* r : ramp_) r->setRange(0, bounds.max_ramp_deg);
+  updating_ = false;
+  limits_label_->setText(
+      tr("Safety limits: current up to %1 mA per channel, pulse width up to "
+         "%2 µs, frequency %3–%4 Hz.")
+          .arg(*std::max_element(bounds.max_current_mA.begin(), bounds.max_current_mA.end()))
+          .arg(bounds.max_pulse_width_us)
+          .arg(bounds.min_frequency_Hz)
+          .arg(bounds.max_frequency_Hz));
+  stim_ = approval::clampSettings(stim_, bounds_);
+  refreshFields();
+}
+
+void AdjustPanel::setParentPattern(const approval::PatternEntry& parent,
+                                   const approval::StimulationSettingsEdit& run_stimulation) {
+  parent_ = parent;
+  pattern_ = parent.stored.record.pattern;
+  stim_ = approval::clampSettings(parent.stimulation.value_or(run_stimulation), bounds_);
+  saved_ = {pattern_, stim_};
+  undo_.clear();
+  name_->setText(tr("%1, adjusted").arg(QString::fromStdString(pattern_.name)));
+  parent_label_->setText(tr("Adjusting pattern %1 (%2, %3). Saving keeps it and stores the "
+                            "edit as a new pattern.")
+                             .arg(parent.stored.id)
+                             .arg(patternOriginText(parent), shortTime(parent.stored.created_at)));
+  ride_label_->clear();
+  chart_->clear();
+  setEnabled(true);
+  refreshFields();
+  refreshDial();
+  emit modifiedChanged(false);
+}
+
+store::RowId AdjustPanel::parentId() const { return parent_ ? parent_->stored.id : 0; }
+QString AdjustPanel::patternName() const { return name_->text().trimmed(); }
+
+bool AdjustPanel::isModified() const { return parent_ && !(State{pattern_, stim_} == saved_); }
+
+void AdjustPanel::pushUndo() { undo_.push_back({pattern_, stim_}); }
+
+void AdjustPanel::apply(const State& next, bool from_dial) {
+  if (State{pattern_, stim_} == next) return;
+  const qint64 now = QDateTime::currentMSecsSinceEpoch();
+  // one drag = one undo step: dial edits in quick succession share one
+  if (!from_dial || last_dial_push_ms_ < 0 || now - last_dial_push_ms_ > 400) pushUndo();
+  last_dial_push_ms_ = from_dial ? now : -1;
+  pattern_ = next.pattern;
+  stim_ = approval::clampSettings(next.stim, bounds_);
+  refreshFields();
+  if (!from_dial) refreshDial();
+  emit modifiedChanged(isModified());
+}
+
+void AdjustPanel::undo() {
+  if (undo_.empty()) return;
+  const State previous = undo_.back();
+  undo_.pop_back();
+  pattern_ = previous.pattern;
+  stim_ = previous.stim;
+  last_dial_push_ms_ = -1;
+  refreshFields();
+  refreshDial();
+  emit modifiedChanged(isModified());
+}
+
+void AdjustPanel::markSaved() {
+  saved_ = {pattern_, stim_};
+  undo_.clear();
+  emit modifiedChanged(false);
+  undo_button_->setEnabled(false);
+}
+
+void AdjustPanel::fromFields() {
+  if (updating_ || !parent_) return;
+  Pattern p = pattern_;
+  for (int m = 0; m < kMuscleGroupCount; ++m) {
+    const auto group = static_cast<MuscleGroup>(m);
+    if (!stimulated_[m]->isChecked()) {
+      p = approval::removeWindow(p, group);
+      continue;
+    }
+    p = approval::setWindow(p, group, on_[m]->value(), off_[m]->value(), dial_->windowLimits());
+    p = approval::setIntensity(p, group, intensity_[m]->value() / 100.0);
+  }
+  approval::StimulationSettingsEdit s = stim_;
+  for (int c = 0; c < session::kStimulationChannels; ++c) {
+    s.current_mA[static_cast<std::size_t>(c)] = current_[c]->value();
+  }
+  s.pulse_width_us = pulse_width_->value();
+  s.frequency_Hz = frequency_->value();
+  for (int m = 0; m < kMuscleGroupCount; ++m)
+    s.ramp_deg[static_cast<std::size_t>(m)] = ramp_[m]->value();
+  apply({p, s}, false);
+}
+
+void AdjustPanel::refreshFields() {
+  updating_ = true;
+  for (int m = 0; m < kMuscleGroupCount; ++m) {
+    const StimulationWindow* w = pattern_.window(static_cast<MuscleGroup>(m));
+    stimulated_[m]->setChecked(w != nullptr);
+    // the last stimulated muscle cannot be switched off (a pattern stimulates something)
+    stimulated_[m]->setEnabled(w == nullptr || pattern_.muscles.size() > 1);
+    for (QDoubleSpinBox* s : {on_[m], off_[m], intensity_[m], ramp_[m]})
+      s->setEnabled(w != nullptr);
+    if (w != nullptr) {
+      on_[m]->setValue(w->on_deg);
+      off_[m]->setValue(w->off_deg);
+      intensity_[m]->setValue(w->intensity * 100.0);
+    }
+    ramp_[m]->setValue(stim_.ramp_deg[static_cast<std::size_t>(m)]);
+  }
+  for (int c = 0; c < session::kStimulationChannels; ++c) {
+    current_[c]->setValue(stim_.current_mA[static_cast<std::size_t>(c)]);
+  }
+  pulse_width_->setValue(stim_.pulse_width_us);
+  frequency_->setValue(stim_.frequency_Hz);
+  updating_ = false;
+  undo_button_->setEnabled(!undo_.empty());
+}
+
+void AdjustPanel::refreshDial() {
+  std::vector<plot::DialPattern> dials;
+  dials.push_back({tr("edited").toStdString(), pattern_, {}});
+  if (parent_) {
+    dials.push_back({tr("parent #%1").arg(parent_->stored.id).toStdString(),
+                     parent_->stored.record.pattern,
+                     {}});
+  }
+  dial_->setPatterns(dials);
+}
+
+void AdjustPanel::showRide(const QString& text,
+                           const std::vector<std::pair<double, double>>& trace) {
+  ride_label_->setText(text);
+  chart_->clear();
+  const int t = chart_->addTrace(tr("edited pattern on the model"));
+  double end = 1.0;
+  for (const auto& [time, rpm] : trace) {
+    chart_->addPoint(t, time, rpm);
+    end = std::max(end, time);
+  }
+  chart_->setTimeRange(end);
+  chart_->flush();
+}
+
+void AdjustPanel::setRideRunning(bool running) {
+  ride_->setEnabled(!running);
+  if (running) ride_label_->setText(tr("Riding the edited pattern on the model…"));
+}
+
+void AdjustPanel::setComparison(const QString& text) { comparison_->setText(text); }
+
+}  // namespace fes::ui
