@@ -1,13 +1,20 @@
 // A new rider walked through every page with the keyboard only (Tab / Space / Alt+letter,
 // Alt+N for Next) on the reduced budget with the virtual cyclist; then the project holds
 // the same patterns, sessions and evaluations as a project made by calling the engine's
-// stage functions directly with the same settings and seed (what `fescycle --headless`
-// runs). Prints the event-loop latency during training and the time of each part.
+// stage functions directly with the same settings and seed, and as the built
+// `fescycle --headless --max-episodes 20 --learners 1 --finetune-steps 100
+// --evaluation-seconds 5` writes (when the binary is built beside the test). Prints the event-loop
+// latency during training and the time of each part.
 #include <QElapsedTimer>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
 #include <QRadioButton>
 #include <QTableWidget>
 #include <QtTest>
 
+#include "pattern/pattern.h"
 #include "project/rider_project.h"
 #include "project/stages.h"
 #include "virtual_rig/virtual_rig.h"
@@ -139,6 +146,45 @@ void TestWizardFlow::newRiderByKeyboardMatchesTheStages() {
   QCOMPARE(wizard.evaluations.size(), reference.evaluations.size());
   for (size_t k = 0; k < wizard.evaluations.size(); ++k) {
     QCOMPARE(wizard.evaluations[k].mean_rpm, reference.evaluations[k].mean_rpm);
+  }
+
+  // and the built `fescycle --headless` on the same budget and seed, when it is beside us
+  // (build/<preset>/app/fescycle for build/<preset>/tests/ui/test_wizard_flow)
+  const QString binary = QCoreApplication::applicationDirPath() + "/../../app/fescycle";
+  if (!QFileInfo::exists(binary)) {
+    std::printf("fescycle binary not found at %s: the --headless comparison is skipped\n",
+                qPrintable(binary));
+  } else {
+    part.restart();
+    const QString out = dir.path() + "/headless";
+    // the setup as the wizard measured it (cm on screen: 39.7 cm, not the default 0.3966 m)
+    const QString setup_path = dir.path() + "/measured.setup.json";
+    {
+      QFile f(setup_path);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(QByteArray::fromStdString(toJson(*setup)));
+    }
+    QProcess headless;
+    headless.start(binary, {"--headless", "--max-episodes", "20", "--learners", "1",
+                            "--finetune-steps", "100", "--evaluation-seconds", "5", "--seed", "1",
+                            "--setup", setup_path, "--no-png", "--out", out});
+    QVERIFY(headless.waitForFinished(120000));
+    QCOMPARE(headless.exitCode(), 0);
+    const auto model_based = loadPattern((out + "/patterns/model_based.json").toStdString());
+    const auto fine_tuned = loadPattern((out + "/patterns/fine_tuned.json").toStdString());
+    QVERIFY(model_based && fine_tuned);
+    QCOMPARE(wizard.model_based.muscles, model_based->muscles);
+    QCOMPARE(wizard.fine_tuned.pattern.muscles, fine_tuned->muscles);
+    QFile report(out + "/report.json");
+    QVERIFY(report.open(QIODevice::ReadOnly));
+    const QJsonArray rows = QJsonDocument::fromJson(report.readAll())["sessions"].toArray();
+    QCOMPARE(rows.size(), qsizetype{10});
+    for (qsizetype k = 0; k < rows.size(); ++k) {
+      QCOMPARE(wizard.sessions[static_cast<size_t>(k)].mean_rpm,
+               rows[k].toObject()["mean_rpm"].toDouble());
+    }
+    std::printf("fescycle --headless (same budget and seed): %.1f s, same patterns and sessions\n",
+                static_cast<double>(part.elapsed()) / 1e3);
   }
   std::printf("test_wizard_flow total: %.1f s\n", static_cast<double>(total.elapsed()) / 1e3);
 }
