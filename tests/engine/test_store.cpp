@@ -303,10 +303,12 @@ TEST_F(StoreTest, MigrationsRunInOrderOnceEach) {
   }
   // version K + 2 ran after K + 1 (it needs the column K + 1 added)
   EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM riders WHERE remarks = 'v3'"), 1);
+  std::string versions;  // "12345" for K = 3
+  for (int v = 1; v <= K + 2; ++v) versions += std::to_string(v);
   EXPECT_EQ(rawInteger(path,
                        "SELECT group_concat(version, '') FROM "
                        "(SELECT version FROM schema_migrations ORDER BY version)"),
-            1234);
+            std::stoll(versions));
   // reopening at version K + 2 runs nothing again
   { ASSERT_TRUE(Store::open(path, upgradedSchema()).ok()); }
   EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM schema_migrations"), K + 2);

@@ -13,3 +13,10 @@ foreach(test_source IN LISTS FES_UI_TESTS)
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 600
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endforeach()
+
+# test_therapist_workspace runs `fescycle --headless` to make the project it opens, and a
+# second one to write it while the workspace reads it.
+if(TARGET test_therapist_workspace)
+  target_compile_definitions(test_therapist_workspace PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
+  add_dependencies(test_therapist_workspace fescycle)
+endif()

@@ -12,6 +12,7 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QVBoxLayout>
+#include <cmath>
 
 #include "approval/pattern_edits.h"
 #include "therapist/project_snapshot.h"
@@ -272,7 +273,18 @@ void AdjustPanel::fromFields() {
       p = approval::removeWindow(p, group);
       continue;
     }
-    p = approval::setWindow(p, group, on_[m]->value(), off_[m]->value(), dial_->windowLimits());
+    // the fields show whole degrees: a field still showing the rounded angle keeps the
+    // pattern's own (an intensity change must not round the windows)
+    double on = on_[m]->value(), off = off_[m]->value();
+    if (const StimulationWindow* w = p.window(group)) {
+      if (std::abs(on - std::round(w->on_deg)) < 0.5) on = w->on_deg;
+      if (std::abs(off - std::round(w->off_deg)) < 0.5) off = w->off_deg;
+      if (on != w->on_deg || off != w->off_deg) {
+        p = approval::setWindow(p, group, on, off, dial_->windowLimits());
+      }
+    } else {
+      p = approval::setWindow(p, group, on, off, dial_->windowLimits());
+    }
     p = approval::setIntensity(p, group, intensity_[m]->value() / 100.0);
   }
   approval::StimulationSettingsEdit s = stim_;
