@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QPalette>
 #include <QThread>
 #include <iostream>
 
@@ -146,7 +147,43 @@ int captureScreenshots(const QString& dir, WizardConfig options) {
   waitFor([] { return false; }, 200);
   Shooter second(dir, again);
   second.shoot("16-welcome-continue");
-  return shot.ok() && second.ok() ? 0 : 1;
+  if (!second.next(kComparePage)) return 1;
+  // the same pages in a dark palette, and at 150 % font size
+  const QPalette light = QApplication::palette();
+  const QFont normal = QApplication::font();
+  QPalette dark;
+  dark.setColor(QPalette::Window, QColor(45, 45, 48));
+  dark.setColor(QPalette::WindowText, QColor(230, 230, 230));
+  dark.setColor(QPalette::Base, QColor(30, 30, 32));
+  dark.setColor(QPalette::AlternateBase, QColor(50, 50, 54));
+  dark.setColor(QPalette::Text, QColor(230, 230, 230));
+  dark.setColor(QPalette::Button, QColor(60, 60, 64));
+  dark.setColor(QPalette::ButtonText, QColor(230, 230, 230));
+  dark.setColor(QPalette::Highlight, QColor(80, 140, 220));
+  dark.setColor(QPalette::HighlightedText, Qt::white);
+  dark.setColor(QPalette::ToolTipBase, QColor(60, 60, 64));
+  dark.setColor(QPalette::ToolTipText, QColor(230, 230, 230));
+  dark.setColor(QPalette::Disabled, QPalette::Text, QColor(130, 130, 130));
+  dark.setColor(QPalette::Disabled, QPalette::WindowText, QColor(130, 130, 130));
+  dark.setColor(QPalette::Disabled, QPalette::ButtonText, QColor(130, 130, 130));
+  QApplication::setPalette(dark);
+  waitFor([] { return false; }, 300);
+  second.shoot("17-dark-compare");
+  QApplication::setPalette(light);
+  QFont large = normal;
+  large.setPointSizeF(normal.pointSizeF() * 1.5);
+  QApplication::setFont(large);
+  SetupWizard big(options);
+  big.resize(1180, 760);
+  big.show();
+  waitFor([] { return false; }, 200);
+  Shooter third(dir, big);
+  big.welcomePage()->nameEdit()->setText("Robin");
+  if (!third.next(kMeasurePage)) return 1;
+  waitFor([] { return false; }, 300);
+  third.shoot("18-large-font-measure");
+  QApplication::setFont(normal);
+  return shot.ok() && second.ok() && third.ok() ? 0 : 1;
 }
 
 }  // namespace fes::ui

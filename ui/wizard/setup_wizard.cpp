@@ -56,7 +56,7 @@ SetupWizard::SetupWizard(WizardConfig options, QWidget* parent) : QWizard(parent
 
   // the side column: the steps, and the emergency stop
   auto* side = new QWidget(this);
-  side->setMinimumWidth(210);
+  side->setMinimumWidth(230);
   auto* sl = new QVBoxLayout(side);
   const QStringList names = {tr("Welcome"), tr("Measure"),  tr("Build model"), tr("Learn"),
                              tr("Rig"),     tr("Sessions"), tr("Fine-tune"),   tr("Compare")};
@@ -71,17 +71,18 @@ SetupWizard::SetupWizard(WizardConfig options, QWidget* parent) : QWizard(parent
   estop_->setAccessibleDescription(
       tr("Stops all stimulation at once. Space and Esc do the same while stimulating."));
   estop_->setFocusPolicy(Qt::NoFocus);  // Space/Esc reach it from anywhere; Tab skips it
-  estop_->setMinimumSize(190, 110);
+  estop_->setMinimumSize(210, 110);
   QFont f = estop_->font();
   f.setBold(true);
-  f.setPointSizeF(f.pointSizeF() * 1.5);
+  f.setPointSizeF(f.pointSizeF() * 1.25);
   estop_->setFont(f);
   // red with white text reads on light and dark palettes alike
   estop_->setStyleSheet(
       "QPushButton#emergencyStop { background: #c62828; color: white; border: 3px solid "
       "#7f0000; border-radius: 10px; padding: 8px; }"
       "QPushButton#emergencyStop:pressed { background: #8e0000; }"
-      "QPushButton#emergencyStop:disabled { background: #9e7b7b; color: #eeeeee; }");
+      "QPushButton#emergencyStop:disabled { background: #6d6d6d; color: #f0f0f0; border-color: "
+      "#444444; }");
   estop_note_ = new QLabel(side);
   estop_note_->setWordWrap(true);
   release_ = new QPushButton(tr("Release s&top"), side);
@@ -134,7 +135,9 @@ void SetupWizard::updateEmergencyStop() {
   } else if (state_->stimulating()) {
     estop_note_->setText(tr("<b>Stimulating.</b> Space or Esc stops at once."));
   } else {
-    estop_note_->setText(rig ? tr("Armed: stops every channel.") : tr("No rig yet."));
+    estop_note_->setText(rig ? tr("Armed: stops every channel at once.")
+                             : tr("Nothing can stimulate yet: the stop arms once the rig is "
+                                  "chosen (step 5)."));
   }
 }
 

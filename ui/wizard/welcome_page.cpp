@@ -91,6 +91,7 @@ void WelcomePage::refreshList() {
     auto* item = new QTreeWidgetItem(
         list_, {QString::fromStdString(p.rider_name), localTime(p.last_activity_at), stageText(p)});
     item->setData(0, Qt::UserRole, QString::fromStdString(p.path));
+    for (int c = 0; c < 3; ++c) item->setSizeHint(c, QSize(0, kMinControlHeight));
   }
   if (list_->topLevelItemCount() > 0) list_->setCurrentItem(list_->topLevelItem(0));
   continue_->setEnabled(!projects.empty());
