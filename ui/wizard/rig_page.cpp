@@ -28,6 +28,9 @@ RigPage::RigPage(WizardState& state, QWidget* parent) : WizardPage(state, parent
     radio->setAccessibleName(tr(b.label.c_str()));
     backends_.push_back(radio);
     rl->addWidget(radio);
+    if (!b.available) {
+      rl->addWidget(makeText("<small>" + tr(b.why_not.c_str()) + "</small>", rig_box));
+    }
   }
   backends_.front()->setChecked(true);
   auto* cyclist_row = new QFormLayout();

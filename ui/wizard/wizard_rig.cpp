@@ -1,5 +1,6 @@
 #include "wizard/wizard_rig.h"
 
+#include <QtGlobal>
 #include <thread>
 
 namespace fes::ui {
@@ -42,10 +43,18 @@ void PacedVirtualRig::PacedClock::waitUntil(double time_s) {
 }
 
 std::vector<RigBackend> rigBackends() {
+  // labels in the Rig page's translation context (it shows them with tr())
   return {
-      {"virtual", "Virtual cyclist (rehearsal, no stimulation of a person)", true, ""},
-      {"devices", "Real devices: crank sensor and stimulator (coming)", false,
-       "Device backends (Fast DDS, RehaStim1 serial) are not part of this version."},
+      {"virtual",
+       QT_TRANSLATE_NOOP("fes::ui::RigPage",
+                         "Virtual cyclist (rehearsal, no stimulation of a person)"),
+       true, ""},
+      {"devices",
+       QT_TRANSLATE_NOOP("fes::ui::RigPage", "Real devices: crank sensor and stimulator (coming)"),
+       false,
+       QT_TRANSLATE_NOOP("fes::ui::RigPage",
+                         "Device backends (Fast DDS, RehaStim1 serial) are not part of this "
+                         "version yet.")},
   };
 }
 
