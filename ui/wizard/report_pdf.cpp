@@ -19,6 +19,13 @@ QString row(const QString& a, const QString& b) {
   return "<tr><td>" + a.toHtmlEscaped() + "</td><td>" + b.toHtmlEscaped() + "</td></tr>";
 }
 
+QString evaluationLabel(const std::string& label) {
+  if (label == "model_based") return tr("Model-based");
+  if (label == "fine_tuned") return tr("Fine-tuned");
+  if (label == "emg") return tr("EMG-based");
+  return QString::fromStdString(label);
+}
+
 QString cm(double m) { return QString::number(m * 100.0, 'f', 1) + " cm"; }
 
 }  // namespace
@@ -65,8 +72,8 @@ QString reportHtml(const ReportInput& in) {
   } else {
     h += "<table border='1' cellpadding='4'>";
     for (const auto& e : r.evaluations) {
-      h += row(QString::fromStdString(e.label), QString::number(e.mean_rpm, 'f', 1) + " ± " +
-                                                    QString::number(e.sd_rpm, 'f', 1) + " RPM");
+      h += row(evaluationLabel(e.label), QString::number(e.mean_rpm, 'f', 1) + " ± " +
+                                             QString::number(e.sd_rpm, 'f', 1) + " RPM");
     }
     h += "</table>";
     if (const auto gain = pipeline::fineTuningGainPercent(r)) {
