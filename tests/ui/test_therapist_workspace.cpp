@@ -343,7 +343,12 @@ class TestTherapistWorkspace : public QObject {
     w_->patternsPanel()->selectPatterns(ids);
     w_->tabs()->setCurrentWidget(w_->patternsPanel());
     grab(QStringLiteral("therapist-patterns-light"));
+    // mid-edit: the quadriceps ON 10° earlier, not saved yet
     w_->tabs()->setCurrentWidget(w_->adjustPanel());
+    PatternDialWidget* dial = w_->adjustPanel()->dial();
+    dial->setFocus();
+    dial->selectHandle(PatternDialWidget::Handle{MuscleGroup::quadriceps, DialEdge::on});
+    QTest::keyClick(dial, Qt::Key_Left, Qt::ShiftModifier);
     grab(QStringLiteral("therapist-adjust-light"));
     w_->tabs()->setCurrentWidget(w_->historyPanel());
     w_->historyPanel()->selectSession(w_->snapshot()->history.back().session_id);

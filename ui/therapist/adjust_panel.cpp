@@ -54,12 +54,13 @@ AdjustPanel::AdjustPanel(QWidget* parent) : QWidget(parent) {
   dial_ = new PatternDialWidget(this);
   dial_->setEditable(true);
   dial_->setAccessibleName(tr("Edited pattern dial"));
-  dial_->setMinimumSize(360, 360);
-  left->addWidget(dial_, 1);
-  comparison_ = new QLabel(this);
-  comparison_->setWordWrap(true);
-  left->addWidget(comparison_);
-  outer->addLayout(left, 3);
+  dial_->setMinimumSize(320, 320);
+  left->addWidget(dial_, 3);
+  parent_difference_ = new QLabel(this);
+  parent_difference_->setWordWrap(true);
+  parent_difference_->setAccessibleName(tr("Difference from the parent pattern"));
+  left->addWidget(parent_difference_);
+  outer->addLayout(left, 2);
 
   auto* controls = new QWidget(this);
   auto* right = new QVBoxLayout(controls);
@@ -117,24 +118,29 @@ AdjustPanel::AdjustPanel(QWidget* parent) : QWidget(parent) {
 
   auto* stim = new QGroupBox(tr("Stimulation (bounded by the safety limits)"), controls);
   auto* stim_grid = new QGridLayout(stim);
+  stim_grid->addWidget(new QLabel(tr("Current"), stim), 0, 0);
+  stim_grid->addWidget(new QLabel(tr("right leg"), stim), 0, 1);
+  stim_grid->addWidget(new QLabel(tr("left leg"), stim), 0, 2);
   for (int c = 0; c < session::kStimulationChannels; ++c) {
+    const int row = 1 + c % kMuscleGroupCount;
     current_[c] = spin(stim, 0, 127, 1, 0, tr(" mA"), tr("Current, %1").arg(channelName(c)));
-    stim_grid->addWidget(new QLabel(channelName(c), stim), c % kMuscleGroupCount,
-                         c < kMuscleGroupCount ? 0 : 2);
-    stim_grid->addWidget(current_[c], c % kMuscleGroupCount, c < kMuscleGroupCount ? 1 : 3);
+    if (c < kMuscleGroupCount) {
+      stim_grid->addWidget(new QLabel(muscleDisplayName(static_cast<MuscleGroup>(c)), stim), row,
+                           0);
+    }
+    stim_grid->addWidget(current_[c], row, c < kMuscleGroupCount ? 1 : 2);
     connect(current_[c], &QDoubleSpinBox::valueChanged, this, [this] { fromFields(); });
   }
   pulse_width_ = spin(stim, 0, 500, 10, 0, tr(" µs"), tr("Pulse width"));
   frequency_ = spin(stim, 10, 50, 1, 0, tr(" Hz"), tr("Frequency"));
-  stim_grid->addWidget(new QLabel(tr("Pulse width"), stim), kMuscleGroupCount, 0);
-  stim_grid->addWidget(pulse_width_, kMuscleGroupCount, 1);
-  stim_grid->addWidget(new QLabel(tr("Frequency"), stim), kMuscleGroupCount, 2);
-  stim_grid->addWidget(frequency_, kMuscleGroupCount, 3);
+  stim_grid->addWidget(new QLabel(tr("Pulse width, frequency"), stim), kMuscleGroupCount + 1, 0);
+  stim_grid->addWidget(pulse_width_, kMuscleGroupCount + 1, 1);
+  stim_grid->addWidget(frequency_, kMuscleGroupCount + 1, 2);
   connect(pulse_width_, &QDoubleSpinBox::valueChanged, this, [this] { fromFields(); });
   connect(frequency_, &QDoubleSpinBox::valueChanged, this, [this] { fromFields(); });
   limits_label_ = new QLabel(stim);
   limits_label_->setWordWrap(true);
-  stim_grid->addWidget(limits_label_, kMuscleGroupCount + 1, 0, 1, 4);
+  stim_grid->addWidget(limits_label_, kMuscleGroupCount + 2, 0, 1, 3);
   right->addWidget(stim);
 
   auto* buttons = new QHBoxLayout;
@@ -151,14 +157,18 @@ AdjustPanel::AdjustPanel(QWidget* parent) : QWidget(parent) {
   ride_label_->setWordWrap(true);
   right->addWidget(ride_label_);
   chart_ = new CadenceChart(controls);
-  chart_->setMinimumHeight(200);
+  chart_->setMinimumHeight(240);
   chart_->setAccessibleName(tr("Cadence of the ride on the model"));
-  right->addWidget(chart_, 1);
+  right->addWidget(chart_);
+  comparison_ = new QLabel(controls);
+  comparison_->setWordWrap(true);
+  right->addWidget(comparison_);
+  right->addStretch(1);
   auto* scroll = new QScrollArea(this);
   scroll->setWidget(controls);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
-  outer->addWidget(scroll, 4);
+  outer->addWidget(scroll, 3);
 
   connect(dial_, &PatternDialWidget::patternEdited, this, [this](const Pattern& p) {
     apply({p, stim_}, true);
@@ -212,7 +222,10 @@ void AdjustPanel::setParentPattern(const approval::PatternEntry& parent,
   stim_ = approval::clampSettings(parent.stimulation.value_or(run_stimulation), bounds_);
   saved_ = {pattern_, stim_};
   undo_.clear();
-  name_->setText(tr("%1, adjusted").arg(QString::fromStdString(pattern_.name)));
+  // an edit of an edit keeps its name; any other pattern's edit is named after it
+  name_->setText(parent.origin == "therapist"
+                     ? QString::fromStdString(pattern_.name)
+                     : tr("%1, adjusted").arg(QString::fromStdString(pattern_.name)));
   parent_label_->setText(tr("Adjusting pattern %1 (%2, %3). Saving keeps it and stores the "
                             "edit as a new pattern.")
                              .arg(parent.stored.id)
@@ -242,6 +255,7 @@ void AdjustPanel::apply(const State& next, bool from_dial) {
   stim_ = approval::clampSettings(next.stim, bounds_);
   refreshFields();
   if (!from_dial) refreshDial();
+  updateParentDifference();
   emit modifiedChanged(isModified());
 }
 
@@ -324,14 +338,45 @@ void AdjustPanel::refreshFields() {
 }
 
 void AdjustPanel::refreshDial() {
-  std::vector<plot::DialPattern> dials;
-  dials.push_back({tr("edited").toStdString(), pattern_, {}});
+  dial_->setPatterns({{tr("edited (from #%1)").arg(parentId()).toStdString(), pattern_, {}}});
+  updateParentDifference();
+}
+
+void AdjustPanel::updateParentDifference() {
+  QStringList parts;
   if (parent_) {
-    dials.push_back({tr("parent #%1").arg(parent_->stored.id).toStdString(),
-                     parent_->stored.record.pattern,
-                     {}});
+    for (const auto& d : approval::difference(parent_->stored.record.pattern, pattern_)) {
+      const QString muscle = muscleDisplayName(d.muscle);
+      if (!d.in_other) {
+        parts << tr("%1 switched off").arg(muscle);
+      } else if (!d.in_base) {
+        parts << tr("%1 added").arg(muscle);
+      } else {
+        QString text = tr("%1 ON %2°, OFF %3°")
+                           .arg(muscle, QString::asprintf("%+.0f", d.on_shift_deg),
+                                QString::asprintf("%+.0f", d.off_shift_deg));
+        if (std::abs(d.intensity_change) > 1e-9) {
+          text += tr(", intensity %1 %").arg(QString::asprintf("%+.0f", d.intensity_change * 100));
+        }
+        parts << text;
+      }
+    }
   }
-  dial_->setPatterns(dials);
+  bool changed = false;
+  if (parent_) {
+    for (const auto& d : approval::difference(parent_->stored.record.pattern, pattern_)) {
+      changed = changed || !d.in_base || !d.in_other || d.on_shift_deg != 0.0 ||
+                d.off_shift_deg != 0.0 || d.intensity_change != 0.0;
+    }
+  }
+  if (!parent_) {
+    parent_difference_->clear();
+  } else if (!changed) {
+    parent_difference_->setText(tr("No change against the parent #%1 yet.").arg(parentId()));
+  } else {
+    parent_difference_->setText(
+        tr("Against the parent #%1: %2").arg(parentId()).arg(parts.join(QStringLiteral("; "))));
+  }
 }
 
 void AdjustPanel::showRide(const QString& text,

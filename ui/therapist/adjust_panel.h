@@ -78,6 +78,7 @@ class AdjustPanel : public QWidget {
   void fromFields();
   void refreshFields();
   void refreshDial();
+  void updateParentDifference();
 
   std::optional<approval::PatternEntry> parent_;
   Pattern pattern_;
@@ -103,6 +104,7 @@ class AdjustPanel : public QWidget {
   QLabel* limits_label_ = nullptr;
   QLabel* ride_label_ = nullptr;
   QLabel* comparison_ = nullptr;
+  QLabel* parent_difference_ = nullptr;
   CadenceChart* chart_ = nullptr;
 };
 

@@ -36,14 +36,18 @@ HistoryPanel::HistoryPanel(QWidget* parent) : QWidget(parent) {
   table_->horizontalHeaderItem(kDistance)->setToolTip(
       tr("Revolutions × 2π × crank arm: the path a pedal travelled"));
   table_->horizontalHeaderItem(kLegs)->setToolTip(
-      tr("Right leg's share of the crank work, where the rig measures it per leg"));
+      tr("Right leg's share of the crank work, where the rig measures it per leg (this rig "
+         "does not: —)"));
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->setVisible(false);
   table_->verticalHeader()->setDefaultSectionSize(44);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  table_->horizontalHeader()->setSectionResizeMode(kNotes, QHeaderView::Stretch);
+  table_->horizontalHeader()->setSectionResizeMode(kSession, QHeaderView::Stretch);
+  table_->horizontalHeader()->setSectionResizeMode(kNotes, QHeaderView::Interactive);
+  table_->horizontalHeader()->setStretchLastSection(false);
+  table_->setColumnWidth(kNotes, 220);
   table_->setAccessibleName(tr("Sessions of the rider"));
   auto* lower = new QWidget(splitter);
   auto* lower_layout = new QVBoxLayout(lower);
@@ -99,8 +103,11 @@ void HistoryPanel::setSnapshot(const ProjectSnapshot& snapshot, const store::Sto
     };
     set(kWhen, shortTime(h.created_at));
     QString label = QString::fromStdString(h.label);
-    if (h.kind == "evaluation")
-      label = tr("evaluation %1 (run %2)").arg(h.ordinal).arg(h.run_id.value_or(0));
+    if (label.isEmpty()) {
+      label = QString::fromStdString(h.kind) + QStringLiteral(" ") + QString::number(h.ordinal);
+    }
+    if (h.kind == "evaluation") label.replace(QLatin1Char('_'), QLatin1Char('-'));
+    if (h.run_id) label = tr("run %1, %2").arg(*h.run_id).arg(label);
     if (h.stopped_by_safety) label += tr(" — stopped by safety");
     set(kSession, label);
     set(kPattern, QStringLiteral("#%1").arg(h.pattern_id), true);
@@ -109,7 +116,7 @@ void HistoryPanel::setSnapshot(const ProjectSnapshot& snapshot, const store::Sto
     set(kDistance, tr("%1 m").arg(h.pedal_distance_m, 0, 'f', 1), true);
     set(kDose, tr("%1 mC").arg(h.charge_mC, 0, 'f', 2), true);
     set(kLegs, h.leg_share_right ? tr("%1 % right").arg(*h.leg_share_right * 100, 0, 'f', 0)
-                                 : tr("not measured"));
+                                 : QStringLiteral("—"));
     QStringList notes;
     for (const auto& n : h.notes) notes << QString::fromStdString(n);
     set(kNotes, notes.join(QStringLiteral("; ")));

@@ -34,7 +34,7 @@ QString windowsText(const Pattern& p) {
 
 QString cadenceText(const approval::PatternEntry& e) {
   if (e.rider_evaluation) {
-    return QObject::tr("%1 RPM (%2 s, rider)")
+    return QObject::tr("%1 RPM (%2-s ride)")
         .arg(e.rider_evaluation->record.mean_rpm, 0, 'f', 1)
         .arg(e.rider_evaluation->record.duration_s, 0, 'f', 0);
   }
@@ -79,8 +79,8 @@ PatternsPanel::PatternsPanel(QWidget* parent) : QWidget(parent) {
   lower_layout->addLayout(buttons);
   splitter->addWidget(table_);
   splitter->addWidget(lower);
-  splitter->setStretchFactor(0, 2);
-  splitter->setStretchFactor(1, 3);
+  splitter->setStretchFactor(0, 1);
+  splitter->setStretchFactor(1, 1);
   layout->addWidget(splitter);
   connect(table_, &QTableWidget::itemSelectionChanged, this, &PatternsPanel::selectionChanged);
   connect(adjust_, &QPushButton::clicked, this, [this] {

@@ -18,6 +18,7 @@
 #include <QTableWidget>
 #include <QToolBar>
 #include <QVBoxLayout>
+#include <algorithm>
 
 #include "approval/checksum.h"
 #include "model/cycling_model.h"
@@ -102,7 +103,7 @@ TherapistWindow::TherapistWindow(QWidget* parent) : QMainWindow(parent) {
   riders_->verticalHeader()->setDefaultSectionSize(44);
   riders_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   riders_->setAccessibleName(tr("Riders; Enter opens the project"));
-  riders_->setMinimumWidth(300);
+  riders_->setMinimumWidth(320);
   dock->setWidget(riders_);
   addDockWidget(Qt::LeftDockWidgetArea, dock);
   connect(riders_, &QTableWidget::itemActivated, this, [this](QTableWidgetItem* item) {
@@ -147,6 +148,7 @@ void TherapistWindow::buildMenus() {
   therapist_->setAccessibleName(tr("Therapist's name"));
   therapist_->setPlaceholderText(tr("your name (stored with edits and approvals)"));
   therapist_->setMinimumWidth(260);
+  therapist_->setMaximumWidth(420);
   therapist_->setMinimumHeight(44);
   toolbar->addWidget(therapist_);
 
@@ -236,6 +238,10 @@ void TherapistWindow::updateRiders() {
       riders_->setItem(row, c, item);
     }
   }
+  // every column visible without scrolling (within reason)
+  riders_->resizeColumnsToContents();
+  const int wanted = riders_->horizontalHeader()->length() + 2 * riders_->frameWidth() + 4;
+  riders_->setMinimumWidth(std::clamp(wanted, 300, 480));
 }
 
 bool TherapistWindow::openProject(const QString& path, QString* error) {
