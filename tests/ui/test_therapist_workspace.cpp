@@ -227,9 +227,24 @@ class TestTherapistWorkspace : public QObject {
                                    "rider_id IS NULL")
                         .arg(*id)),
         QStringLiteral("1"));
+    // and on the run's virtual cyclist (5 s), stored as an evaluation on the rider
+    QSignalSpy on_rider(w_.get(), &TherapistWindow::rideFinished);
+    t.restart();
+    w_->rideEditedOnRider(5.0);
+    QVERIFY(on_rider.wait(120000));
+    qInfo("ride on the virtual cyclist (5 s): %.1f s wall, %.1f RPM",
+          static_cast<double>(t.elapsed()) / 1000.0, on_rider.first().at(0).toDouble());
+    QVERIFY2(w_->lastError().isEmpty(), qPrintable(w_->lastError()));
+    QCOMPARE(
+        scalar(db_, QStringLiteral("SELECT count(*) FROM evaluations WHERE pattern_id = %1 AND "
+                                   "rider_id IS NOT NULL AND pipeline_run_id IS NULL")
+                        .arg(*id)),
+        QStringLiteral("1"));
     bool shown = false;
     for (const auto& e : w_->snapshot()->patterns) {
-      if (e.stored.id == *id) shown = e.model_evaluation.has_value();
+      if (e.stored.id == *id) {
+        shown = e.model_evaluation.has_value() && e.rider_evaluation.has_value();
+      }
     }
     QVERIFY(shown);
     // approve it

@@ -153,6 +153,11 @@ AdjustPanel::AdjustPanel(QWidget* parent) : QWidget(parent) {
   }
   undo_button_->setShortcut(QKeySequence::Undo);
   right->addLayout(buttons);
+  ride_rider_ = new QPushButton(tr("Ride on the &virtual cyclist (30 s)"), controls);
+  ride_rider_->setMinimumHeight(44);
+  ride_rider_->setToolTip(tr("A fresh virtual cyclist of the run, with the stimulation above"));
+  right->addWidget(ride_rider_);
+  connect(ride_rider_, &QPushButton::clicked, this, &AdjustPanel::riderRideRequested);
   ride_label_ = new QLabel(controls);
   ride_label_->setWordWrap(true);
   right->addWidget(ride_label_);
@@ -379,11 +384,12 @@ void AdjustPanel::updateParentDifference() {
   }
 }
 
-void AdjustPanel::showRide(const QString& text,
-                           const std::vector<std::pair<double, double>>& trace) {
+void AdjustPanel::showRide(const QString& text, const std::vector<std::pair<double, double>>& trace,
+                           bool on_rider) {
   ride_label_->setText(text);
   chart_->clear();
-  const int t = chart_->addTrace(tr("edited pattern on the model"));
+  const int t = chart_->addTrace(on_rider ? tr("edited pattern on the virtual cyclist")
+                                          : tr("edited pattern on the model"));
   double end = 1.0;
   for (const auto& [time, rpm] : trace) {
     chart_->addPoint(t, time, rpm);
@@ -393,9 +399,13 @@ void AdjustPanel::showRide(const QString& text,
   chart_->flush();
 }
 
-void AdjustPanel::setRideRunning(bool running) {
+void AdjustPanel::setRideRunning(bool running, bool on_rider) {
   ride_->setEnabled(!running);
-  if (running) ride_label_->setText(tr("Riding the edited pattern on the model…"));
+  ride_rider_->setEnabled(!running);
+  if (running) {
+    ride_label_->setText(on_rider ? tr("Riding the edited pattern on the virtual cyclist…")
+                                  : tr("Riding the edited pattern on the model…"));
+  }
 }
 
 void AdjustPanel::setComparison(const QString& text) { comparison_->setText(text); }

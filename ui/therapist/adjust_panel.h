@@ -46,8 +46,9 @@ class AdjustPanel : public QWidget {
   void undo();
   void markSaved();  // after the workspace stored the edit
   // The ride of the edited pattern on the model (and the cadence beside the others).
-  void showRide(const QString& text, const std::vector<std::pair<double, double>>& trace);
-  void setRideRunning(bool running);
+  void showRide(const QString& text, const std::vector<std::pair<double, double>>& trace,
+                bool on_rider = false);
+  void setRideRunning(bool running, bool on_rider = false);
   // Other patterns' 30-s cadences for the comparison line
   void setComparison(const QString& text);
 
@@ -61,10 +62,12 @@ class AdjustPanel : public QWidget {
   [[nodiscard]] QCheckBox* stimulatedField(MuscleGroup m) const;
   [[nodiscard]] QPushButton* saveButton() const { return save_; }
   [[nodiscard]] QPushButton* rideButton() const { return ride_; }
+  [[nodiscard]] QPushButton* riderRideButton() const { return ride_rider_; }
 
  signals:
   void saveRequested();
   void rideRequested();
+  void riderRideRequested();
   void modifiedChanged(bool modified);
 
  private:
@@ -100,6 +103,7 @@ class AdjustPanel : public QWidget {
   QPushButton* undo_button_ = nullptr;
   QPushButton* save_ = nullptr;
   QPushButton* ride_ = nullptr;
+  QPushButton* ride_rider_ = nullptr;
   QLabel* parent_label_ = nullptr;
   QLabel* limits_label_ = nullptr;
   QLabel* ride_label_ = nullptr;

@@ -19,9 +19,11 @@
 #include <QToolBar>
 #include <QVBoxLayout>
 #include <algorithm>
+#include <functional>
 
 #include "approval/checksum.h"
 #include "model/cycling_model.h"
+#include "pipeline/pipeline.h"
 #include "project/stages.h"
 #include "safety/safety_limits.h"
 #include "sim/simulate.h"
@@ -30,6 +32,7 @@
 #include "therapist/history_panel.h"
 #include "therapist/patterns_panel.h"
 #include "therapist/therapist_export.h"
+#include "virtual_rig/virtual_rig.h"
 
 namespace fes::ui {
 
@@ -126,6 +129,7 @@ TherapistWindow::TherapistWindow(QWidget* parent) : QMainWindow(parent) {
     if (!saveEdit(&error)) showError(error);
   });
   connect(adjust_, &AdjustPanel::rideRequested, this, [this] { rideEditedOnModel(); });
+  connect(adjust_, &AdjustPanel::riderRideRequested, this, [this] { rideEditedOnRider(); });
   connect(adjust_, &AdjustPanel::modifiedChanged, this, [this] { updateTitle(); });
   connect(history_, &HistoryPanel::noteRequested, this, &TherapistWindow::addSessionNote);
   updateTitle();
@@ -412,67 +416,144 @@ std::optional<store::RowId> TherapistWindow::saveEdit(QString* error) {
   return id.value();
 }
 
-void TherapistWindow::rideEditedOnModel(double seconds) {
+void TherapistWindow::rideEditedOnModel(double seconds) { rideEdited(false, seconds); }
+void TherapistWindow::rideEditedOnRider(double seconds) { rideEdited(true, seconds); }
+
+namespace {
+
+struct RideOutcome {
+  QString error;
+  double mean_rpm = 0.0, sd_rpm = 0.0, revolutions = 0.0;
+  std::vector<std::pair<double, double>> trace;  // (s, RPM) every 0.1 s
+};
+
+}  // namespace
+
+void TherapistWindow::rideEdited(bool on_rider, double seconds) {
   if (!project_ || !snapshot_ || !snapshot_->current_run || !adjust_->hasParent()) {
     showError(tr("open a project with a run and adjust a pattern first"));
     return;
   }
   if (ride_thread_ != nullptr) return;  // one ride at a time
-  auto model = project::runModel(*project_, *snapshot_->current_run);
-  if (!model) {
-    showError(QString::fromStdString(model.error()));
-    return;
-  }
-  auto shared = std::make_shared<CyclingModel>(std::move(model).value());
+  const store::RowId run = *snapshot_->current_run;
   const Pattern pattern = adjust_->pattern();
-  // stored as an evaluation on the model when the ridden pattern is a saved one
+  // stored as an evaluation (of no run) when the ridden pattern is a saved one
   const std::optional<store::RowId> saved_id =
       adjust_->isModified() ? std::nullopt : std::optional<store::RowId>(adjust_->parentId());
-  const store::RowId run = *snapshot_->current_run;
-  adjust_->setRideRunning(true);
-  ride_thread_ = QThread::create([this, shared, pattern, seconds, saved_id, run] {
-    SimulationOptions options;
-    options.seconds = seconds;
-    auto trace = std::make_shared<std::vector<std::pair<double, double>>>();
-    double next = 0.0;
-    const SimulationSummary summary =
-        simulatePattern(*shared, pattern, options, [&](const TraceSample& s) {
-          if (s.time_s + 1e-9 >= next) {
-            trace->emplace_back(s.time_s, s.cadence_rpm);
-            next += 0.1;
-          }
-        });
+  std::optional<store::RowId> rider_id;
+  std::function<RideOutcome()> work;
+  if (on_rider) {
+    auto settings = project_->runSettings(run);
+    auto setup = project_->runSetup(run);
+    auto stored = project_->store().loadPipelineRun(run);
+    if (!settings || !setup || !stored) {
+      showError(QString::fromStdString(!settings ? settings.error()
+                                       : !setup  ? setup.error()
+                                                 : stored.error()));
+      return;
+    }
+    if (settings->rig_spec.rfind("device:", 0) == 0) {
+      showError(tr("the run rides a real rig; ride it there (wizard), not from the workspace"));
+      return;
+    }
+    rider_id = stored->record.rider_id;
+    pipeline::PipelineOptions options = settings->options;
+    options.evaluation_s = seconds;
+    options.stimulation = approval::toRunSettings(adjust_->stimulation());  // the edit's
+    options.progress = nullptr;
+    const Setup measured = setup.value();
+    const std::string spec = settings->rig_spec;
+    work = [options, measured, spec, pattern] {
+      RideOutcome out;
+      auto rig = devices::VirtualRig::create(measured, spec, options.stimulation);
+      if (!rig) {
+        out.error = QString::fromStdString(rig.error());
+        return out;
+      }
+      auto e = pipeline::evaluateOnRider(*rig.value(), options, "therapist", pattern);
+      if (!e) {
+        out.error = QString::fromStdString(e.error());
+        return out;
+      }
+      out.mean_rpm = e->mean_rpm;
+      out.sd_rpm = e->sd_rpm;
+      out.revolutions = approval::revolutionsOf(e->recording);
+      double next = 0.0;
+      for (const auto& sample : e->recording.samples) {
+        if (sample.time_s + 1e-9 >= next) {
+          out.trace.emplace_back(sample.time_s, sample.cadence_rpm);
+          next += 0.1;
+        }
+      }
+      return out;
+    };
+  } else {
+    auto model = project::runModel(*project_, run);
+    if (!model) {
+      showError(QString::fromStdString(model.error()));
+      return;
+    }
+    auto shared = std::make_shared<CyclingModel>(std::move(model).value());
+    work = [shared, pattern, seconds] {
+      RideOutcome out;
+      SimulationOptions options;
+      options.seconds = seconds;
+      double next = 0.0;
+      const SimulationSummary summary =
+          simulatePattern(*shared, pattern, options, [&](const TraceSample& s) {
+            if (s.time_s + 1e-9 >= next) {
+              out.trace.emplace_back(s.time_s, s.cadence_rpm);
+              next += 0.1;
+            }
+          });
+      out.mean_rpm = summary.mean_rpm;
+      out.sd_rpm = summary.sd_rpm;
+      out.revolutions = summary.revolutions;
+      return out;
+    };
+  }
+  adjust_->setRideRunning(true, on_rider);
+  ride_thread_ = QThread::create([this, work, saved_id, rider_id, seconds, on_rider] {
+    auto outcome = std::make_shared<RideOutcome>(work());
     QMetaObject::invokeMethod(
         this,
-        [this, summary, trace, saved_id, run, seconds] {
+        [this, outcome, saved_id, rider_id, seconds, on_rider] {
           if (ride_thread_ != nullptr) {
             ride_thread_->wait();
             delete ride_thread_;
             ride_thread_ = nullptr;
           }
-          adjust_->setRideRunning(false);
+          adjust_->setRideRunning(false, on_rider);
+          if (!outcome->error.isEmpty()) {
+            showError(outcome->error);
+            return;
+          }
           if (saved_id && project_) {
             store::EvaluationRecord e;
-            e.pipeline_run_id = run;
             e.pattern_id = *saved_id;
+            e.rider_id = on_rider ? rider_id : std::nullopt;  // NULL: on the model
             e.duration_s = seconds;
-            e.mean_rpm = summary.mean_rpm;
-            e.sd_rpm = summary.sd_rpm;
+            e.mean_rpm = outcome->mean_rpm;
+            e.sd_rpm = outcome->sd_rpm;
             if (auto id = project_->store().insertEvaluation(e); !id) {
               showError(QString::fromStdString(id.error()));
             }
             refresh();
           }
+          const QString where = on_rider
+                                    ? tr("On the virtual cyclist, %1 s").arg(seconds, 0, 'f', 0)
+                                    : tr("On the model, %1 s from rest").arg(seconds, 0, 'f', 0);
           adjust_->showRide(
-              tr("On the model, %1 s from rest: %2 ± %3 RPM over the last half, %4 revolutions%5.")
-                  .arg(seconds, 0, 'f', 0)
-                  .arg(summary.mean_rpm, 0, 'f', 1)
-                  .arg(summary.sd_rpm, 0, 'f', 1)
-                  .arg(summary.revolutions, 0, 'f', 1)
+              tr("%1: %2 ± %3 RPM (%4), %5 revolutions%6.")
+                  .arg(where)
+                  .arg(outcome->mean_rpm, 0, 'f', 1)
+                  .arg(outcome->sd_rpm, 0, 'f', 1)
+                  .arg(on_rider ? tr("after the first 5 s") : tr("over the last half"))
+                  .arg(outcome->revolutions, 0, 'f', 1)
                   .arg(saved_id ? tr(" (stored with pattern %1)").arg(*saved_id)
                                 : tr(" (not stored: save the edit first)")),
-              *trace);
-          emit rideFinished(summary.mean_rpm);
+              outcome->trace, on_rider);
+          emit rideFinished(outcome->mean_rpm);
         },
         Qt::QueuedConnection);
   });

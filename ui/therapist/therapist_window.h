@@ -47,6 +47,9 @@ class TherapistWindow : public QMainWindow {
   // Rides the adjusted pattern on the run's model for `seconds` (off the GUI thread);
   // rideFinished is emitted with its mean cadence.
   void rideEditedOnModel(double seconds = 30.0);
+  // The same on the run's virtual cyclist (a fresh one, with the edit's stimulation
+  // settings); refused for a run on a real rig.
+  void rideEditedOnRider(double seconds = 30.0);
   std::optional<store::RowId> approve(store::RowId pattern_id, const QString& therapist,
                                       const QString& note, QString* error = nullptr);
   bool revoke(const QString& therapist, const QString& note, QString* error = nullptr);
@@ -76,6 +79,7 @@ class TherapistWindow : public QMainWindow {
 
  private:
   void buildMenus();
+  void rideEdited(bool on_rider, double seconds);
   void updateRiders();
   void updateTitle();
   void showError(const QString& message);
