@@ -16,7 +16,7 @@ cd "$here"
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libbullet-dev nlohmann-json3-dev libsqlite3-dev sqlite3
-  qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6sql6-sqlite
+  qt6-base-dev qt6-charts-dev libqt6opengl6-dev qt6-svg-dev libqt6sql6-sqlite
   libfastrtps-dev libfastcdr-dev fastddsgen
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format xvfb xauth x11-utils fonts-dejavu-core
