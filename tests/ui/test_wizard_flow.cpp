@@ -3,7 +3,7 @@
 // the same patterns, sessions and evaluations as a project made by calling the engine's
 // stage functions directly with the same settings and seed, and as the built
 // `fescycle --headless --max-episodes 20 --learners 1 --finetune-steps 100
-// --evaluation-seconds 5` writes (when the binary is built beside the test). Prints the event-loop
+// --evaluation-seconds 10` writes (when the binary is built beside the test). Prints the event-loop
 // latency during training and the time of each part.
 #include <QElapsedTimer>
 #include <QJsonArray>
@@ -166,7 +166,7 @@ void TestWizardFlow::newRiderByKeyboardMatchesTheStages() {
     }
     QProcess headless;
     headless.start(binary, {"--headless", "--max-episodes", "20", "--learners", "1",
-                            "--finetune-steps", "100", "--evaluation-seconds", "5", "--seed", "1",
+                            "--finetune-steps", "100", "--evaluation-seconds", "10", "--seed", "1",
                             "--setup", setup_path, "--no-png", "--out", out});
     QVERIFY(headless.waitForFinished(120000));
     QCOMPARE(headless.exitCode(), 0);

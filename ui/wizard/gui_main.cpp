@@ -45,7 +45,7 @@ int runWizard(const QStringList& arguments) {
   const QCommandLineOption budget(
       "test-budget",
       "Reduced budget for tests and rehearsals (also FESCYCLE_TEST_BUDGET=1): 20 episodes, "
-      "1 learner, 100 fine-tuning steps, 5-s evaluations, fast sessions.");
+      "1 learner, 100 fine-tuning steps, 10-s evaluations, fast sessions.");
   const QCommandLineOption seed("seed", "The method's seed.", "N", "1");
   const QCommandLineOption shots("screenshots",
                                  "Walk a rehearsal rider through every page on the reduced "

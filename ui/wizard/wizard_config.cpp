@@ -23,7 +23,8 @@ pipeline::PipelineOptions wizardPipelineOptions(const WizardConfig& options, int
     o.training.max_episodes = 20;
     o.training.learners = 1;
     o.finetune.gradient_steps = 100;
-    o.evaluation_s = 5.0;
+    // 10 s, not the minimum 5: the mean cadence leaves out the first 5 s (start-up)
+    o.evaluation_s = 10.0;
   }
   return o;
 }

@@ -3,9 +3,9 @@
 //
 // Reduced budget (`fescycle --gui --test-budget`, or the environment variable
 // FESCYCLE_TEST_BUDGET=1): 20 SAC episodes with one learner, 100 CQL gradient steps,
-// 5-s evaluations and sessions played as fast as the CPU allows. It is the same as
+// 10-s evaluations and sessions played as fast as the CPU allows. It is the same as
 //   fescycle --headless --max-episodes 20 --learners 1 --finetune-steps 100
-//            --evaluation-seconds 5 [--seed N] [--muscles M] [--beta B]
+//            --evaluation-seconds 10 [--seed N] [--muscles M] [--beta B]
 // so a project the wizard makes on it holds the patterns that command learns. For tests
 // and rehearsals only: twenty episodes do not learn a pattern a rider should ride.
 #include <QString>
