@@ -32,6 +32,56 @@ const char* toString(StageId stage) {
   return "?";
 }
 
+namespace {
+
+// The riders row of a run on this rig: a virtual cyclist's seed when the spec is one
+store::RiderRecord riderRecord(const std::string& name, const std::string& spec) {
+  store::RiderRecord rider{name, std::nullopt, spec};
+  if (!spec.empty() && spec.size() < 19 && std::all_of(spec.begin(), spec.end(), [](char c) {
+        return std::isdigit(static_cast<unsigned char>(c)) != 0;
+      })) {
+    rider.virtual_seed = std::stoll(spec);
+  }
+  return rider;
+}
+
+// Whether the stage that fixes a setting has completed in this run
+bool completed(const detail::RunRows& rows, StageId stage) {
+  switch (stage) {
+    case StageId::measure:
+      return true;  // a run exists once measured: its start is done
+    case StageId::model:
+      return rows.model_id.has_value();
+    case StageId::training:
+      return rows.sac_id.has_value();
+    case StageId::session:
+      return !rows.sessions.empty();
+    case StageId::finetuning:
+      return rows.cql_id.has_value();
+    case StageId::evaluation:
+      return rows.evaluated;
+    case StageId::done:
+      return false;
+  }
+  return true;
+}
+
+std::string whyFixed(StageId stage, store::RowId run) {
+  const std::string of_run = " of run " + std::to_string(run);
+  switch (stage) {
+    case StageId::measure:
+      return "it was set when run " + std::to_string(run) + " started";
+    case StageId::session:
+      return "session 1" + of_run + " has been ridden with it";
+    case StageId::finetuning:
+      return "fine-tuning" + of_run + " has completed";
+    default:
+      return std::string(toString(stage)) + of_run + " has completed";
+  }
+}
+
+}  // namespace
+
 Result<RiderProject> RiderProject::create(const std::string& path, const std::string& rider_name) {
   std::error_code ec;
   if (fs::exists(path, ec)) {
@@ -112,14 +162,7 @@ Result<store::RowId> RiderProject::startRun(const Setup& setup, const RunSetting
   store::Store::Transaction transaction = std::move(begun).value();
   auto setup_id = store_.insertSetup(setup);
   if (!setup_id) return Error{setup_id.error()};
-  store::RiderRecord rider{name.value(), std::nullopt, settings.rig_spec};
-  const std::string& spec = settings.rig_spec;
-  if (!spec.empty() && spec.size() < 19 && std::all_of(spec.begin(), spec.end(), [](char c) {
-        return std::isdigit(static_cast<unsigned char>(c)) != 0;
-      })) {
-    rider.virtual_seed = std::stoll(spec);
-  }
-  auto rider_id = store_.insertRider(rider);
+  auto rider_id = store_.insertRider(riderRecord(name.value(), settings.rig_spec));
   if (!rider_id) return Error{rider_id.error()};
   store::PipelineRunRecord run;
   run.label = settings.label;
@@ -141,6 +184,39 @@ Result<RunSettings> RiderProject::runSettings(store::RowId run) const {
   if (!stored) return Error{stored.error()};
   return runSettingsFromJson(stored->record.settings_json,
                              path() + ": pipeline run " + std::to_string(run));
+}
+
+Result<bool> RiderProject::updateRunSettings(store::RowId run, const RunSettings& settings) {
+  if (std::string invalid = pipeline::validatePipelineOptions(settings.options); !invalid.empty()) {
+    return Error{invalid};
+  }
+  // the check and the write in one transaction: no stage can complete in between
+  auto begun = store_.beginTransaction();
+  if (!begun) return Error{begun.error()};
+  store::Store::Transaction transaction = std::move(begun).value();
+  auto rows = detail::readRunRows(store_, run);
+  if (!rows) return Error{rows.error()};
+  const std::vector<SettingDifference> changed = settingDifferences(rows->settings, settings);
+  if (changed.empty()) return false;
+  for (const SettingDifference& d : changed) {
+    const StageId fixed_by = settingFixedBy(d.field);
+    if (completed(rows.value(), fixed_by)) {
+      return Error{path() + ": " + d.field + " cannot change any more: " + whyFixed(fixed_by, run) +
+                   " (" + d.text() + "); start a new run"};
+    }
+  }
+  auto updated = store_.updatePipelineRunSettings(
+      run, static_cast<std::int64_t>(settings.options.seed), runSettingsToJson(settings));
+  if (!updated) return Error{updated.error()};
+  const auto rider_id = rows->run.record.rider_id;
+  if (rider_id && settings.rig_spec != rows->settings.rig_spec) {
+    auto name = riderName();
+    if (!name) return Error{name.error()};
+    auto rider = store_.updateRider(*rider_id, riderRecord(name.value(), settings.rig_spec));
+    if (!rider) return Error{rider.error()};
+  }
+  if (auto committed = transaction.commit(); !committed) return Error{committed.error()};
+  return true;
 }
 
 Result<Setup> RiderProject::runSetup(store::RowId run) const {

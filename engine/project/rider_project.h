@@ -53,7 +53,7 @@ struct ProjectSummary {
   std::string created_at, last_activity_at;  // ISO-8601 UTC
   NextStage next;                            // of the newest run (measure when none)
   int runs = 0;
-  int sessions_done = 0;                     // adjustment sessions of the newest run
+  int sessions_done = 0;  // adjustment sessions of the newest run
 };
 
 class RiderProject {
@@ -80,6 +80,19 @@ class RiderProject {
   // output); the earlier runs stay. Errors: invalid setup or options (their messages).
   [[nodiscard]] Result<store::RowId> startRun(const Setup& setup, const RunSettings& settings);
   [[nodiscard]] Result<RunSettings> runSettings(store::RowId run) const;
+  // Changes a run's settings while no completed stage has used a changed field, in one
+  // transaction (the run's settings_json and seed, and its rider row when the rig
+  // changes). A field is fixed once its stage has completed (settingFixedBy in
+  // run_settings_json.h): muscles, beta, seed and the training options by training; the
+  // rig, stimulation, plan, session and transition options by session 1; the fine-tuning
+  // options by fine-tuning; the evaluation options by the evaluation; the approved base
+  // when the run starts; the label never. True when something changed, false when the
+  // settings are the run's already. Errors: invalid options (their message), or the first
+  // changed field that is fixed, why, and its two values ("muscles cannot change any more:
+  // training of run 3 has completed (muscles: 2 in the project, 3 given); start a new
+  // run"). A stage running meanwhile on another connection is not seen: change settings
+  // only between stages (the wizard refuses while its worker is busy).
+  [[nodiscard]] Result<bool> updateRunSettings(store::RowId run, const RunSettings& settings);
   [[nodiscard]] Result<Setup> runSetup(store::RowId run) const;
 
   // Free-text notes (the user's, the therapist's), kept with the project.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "pipeline/run_settings.h"
 
@@ -175,7 +176,8 @@ Result<RunSettings> runSettingsFromJson(const std::string& text, const std::stri
       if (!pattern) return Error{pattern.error()};
       o.emg_pattern = std::move(pattern).value();
     }
-    if (j.contains("base_pattern_id")) s.base_pattern_id = get("base_pattern_id").get<store::RowId>();
+    if (j.contains("base_pattern_id"))
+      s.base_pattern_id = get("base_pattern_id").get<store::RowId>();
     if (j.contains("base_approval_id")) {
       s.base_approval_id = get("base_approval_id").get<store::RowId>();
     }
@@ -185,18 +187,95 @@ Result<RunSettings> runSettingsFromJson(const std::string& text, const std::stri
   return s;
 }
 
-std::string firstSettingDifference(const RunSettings& stored, const RunSettings& given) {
+std::string SettingDifference::text() const {
+  return field + ": " + stored + " in the project, " + given + " given";
+}
+
+std::vector<SettingDifference> settingDifferences(const RunSettings& stored,
+                                                  const RunSettings& given) {
   const Json a = runObject(stored), b = runObject(given);
+  std::vector<SettingDifference> out;
+  auto value = [](const Json& j, const std::string& key) {
+    return j.contains(key) ? j.at(key) : Json(nullptr);
+  };
   for (auto it = a.begin(); it != a.end(); ++it) {
-    if (it.key() == "label") continue;  // who started it, not how the method runs
+    const Json other = value(b, it.key());
+    if (it.value() != other) out.push_back({it.key(), it.value().dump(), other.dump()});
+  }
+  // the optional keys only the given settings have (the approved base)
+  for (auto it = b.begin(); it != b.end(); ++it) {
+    if (!a.contains(it.key())) out.push_back({it.key(), "null", it.value().dump()});
+  }
+  return out;
+}
+
+std::string firstSettingDifference(const RunSettings& stored, const RunSettings& given) {
+  for (const SettingDifference& d : settingDifferences(stored, given)) {
+    if (d.field == "label") continue;  // who started it, not how the method runs
     // the approved base comes from the project when the run starts, not from the caller
-    if (it.key() == "base_pattern_id" || it.key() == "base_approval_id") continue;
-    const Json& other = b.at(it.key());
-    if (it.value() != other) {
-      return it.key() + ": " + it.value().dump() + " in the project, " + other.dump() + " given";
-    }
+    if (d.field == "base_pattern_id" || d.field == "base_approval_id") continue;
+    return d.text();
   }
   return {};
+}
+
+StageId settingFixedBy(const std::string& field) {
+  static const std::set<std::string> kTraining = {"muscles",
+                                                  "beta",
+                                                  "seed",
+                                                  "max_episodes",
+                                                  "min_episodes",
+                                                  "test_every",
+                                                  "plateau_tests",
+                                                  "plateau_tolerance",
+                                                  "test_starts",
+                                                  "random_episodes",
+                                                  "updates_per_episode",
+                                                  "noise_exponent",
+                                                  "target_entropy_per_muscle",
+                                                  "cadence_input",
+                                                  "candidate_fraction",
+                                                  "selection_start_angles",
+                                                  "selection_seconds",
+                                                  "selection_min_revolutions",
+                                                  "screen_starts",
+                                                  "screen_margin_rpm",
+                                                  "learners",
+                                                  "sac_hidden",
+                                                  "sac_gamma",
+                                                  "sac_tau",
+                                                  "sac_actor_lr",
+                                                  "sac_critic_lr",
+                                                  "sac_alpha_lr",
+                                                  "sac_batch_size",
+                                                  "sac_initial_alpha",
+                                                  "sac_target_entropy"};
+  static const std::set<std::string> kSession = {"rig",
+                                                 "max_current_mA",
+                                                 "pulse_width_us",
+                                                 "frequency_Hz",
+                                                 "sessions",
+                                                 "session_s",
+                                                 "rest_between_sessions_s",
+                                                 "update_period_s",
+                                                 "assisted_start",
+                                                 "assist_torque_Nm",
+                                                 "assist_s",
+                                                 "start_up_deg",
+                                                 "transition_step_s",
+                                                 "discard_assisted",
+                                                 "discard_start_up"};
+  static const std::set<std::string> kFineTuning = {"finetune_beta", "finetune_steps",
+                                                    "return_steps",  "cql_weight",
+                                                    "cql_samples",   "cql_temperature"};
+  static const std::set<std::string> kEvaluation = {"evaluation_s", "evaluation_rest_s",
+                                                    "evaluation_start_crank_deg", "emg_pattern"};
+  if (field == "label") return StageId::done;
+  if (kTraining.count(field)) return StageId::training;
+  if (kSession.count(field)) return StageId::session;
+  if (kFineTuning.count(field)) return StageId::finetuning;
+  if (kEvaluation.count(field)) return StageId::evaluation;
+  return StageId::measure;  // the approved base, the format: fixed when the run starts
 }
 
 }  // namespace fes::project

@@ -55,6 +55,13 @@ class Store {
   [[nodiscard]] Result<RowId> insertPipelineRun(const PipelineRunRecord& run);
   [[nodiscard]] Result<StoredPipelineRun> loadPipelineRun(RowId id) const;
   [[nodiscard]] Result<std::vector<RowId>> pipelineRunIds() const;  // in id order
+  // A run's settings changed before the stages that use them ran
+  // (project::RiderProject::updateRunSettings checks which may): its seed column and
+  // settings_json. Errors: no such run, or SQLite's.
+  [[nodiscard]] Result<bool> updatePipelineRunSettings(RowId id, std::optional<std::int64_t> seed,
+                                                       const std::string& settings_json);
+  // The rider row of a run whose rig changed before its first session (name, seed, spec).
+  [[nodiscard]] Result<bool> updateRider(RowId id, const RiderRecord& rider);
 
   // The pattern must pass validatePattern; stored as its "fescycle.pattern/1" JSON.
   [[nodiscard]] Result<RowId> insertPattern(const PatternRecord& pattern);
