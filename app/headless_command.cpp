@@ -24,8 +24,8 @@
 #include "project/approved_base.h"
 #include "project/run_settings_json.h"
 #include "project/stages.h"
+#include "project/test_kill_hook.h"
 #include "resource_paths.h"
-#include "test_kill_hook.h"
 #include "virtual_rig/virtual_rig.h"
 
 namespace fes::app {
@@ -156,7 +156,7 @@ OpenResult openHeadlessRun(const std::string& out_dir, const Setup& setup,
 // Runs every remaining stage of the run, each with a progress bar; returns the model
 // build time (for the report).
 Result<double> runStages(project::RiderProject& p, store::RowId run, session::SessionRig& rig) {
-  TestKillHook kill_hook;
+  project::TestKillHook kill_hook;
   for (;;) {
     auto next = project::nextStage(p, run);
     if (!next) return Error{next.error()};

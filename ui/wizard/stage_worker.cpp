@@ -36,6 +36,14 @@ project::StageContext StageWorker::context() {
   return c;
 }
 
+project::StageContext StageWorker::stageContext(store::RowId run) {
+  project::StageContext c = context();
+  if (kill_hook_.active()) {
+    if (const auto next = project::nextStage(*project_, run)) kill_hook_.arm(&c, next.value());
+  }
+  return c;
+}
+
 bool StageWorker::ready(WorkKind kind) {
   if (project_) return true;
   emit finished(kind, false, false, tr("No rider project is open."));
@@ -57,22 +65,22 @@ void StageWorker::runModel(store::RowId run) {
 
 void StageWorker::runTraining(store::RowId run) {
   if (!ready(WorkKind::training)) return;
-  finish(WorkKind::training, project::trainingStage(*project_, run, context()));
+  finish(WorkKind::training, project::trainingStage(*project_, run, stageContext(run)));
 }
 
 void StageWorker::runSession(store::RowId run, std::shared_ptr<WizardRig> rig) {
   if (!ready(WorkKind::session)) return;
-  finish(WorkKind::session, project::sessionStage(*project_, run, *rig, context()));
+  finish(WorkKind::session, project::sessionStage(*project_, run, *rig, stageContext(run)));
 }
 
 void StageWorker::runFineTune(store::RowId run) {
   if (!ready(WorkKind::finetuning)) return;
-  finish(WorkKind::finetuning, project::fineTuneStage(*project_, run, context()));
+  finish(WorkKind::finetuning, project::fineTuneStage(*project_, run, stageContext(run)));
 }
 
 void StageWorker::runEvaluation(store::RowId run, std::shared_ptr<WizardRig> rig) {
   if (!ready(WorkKind::evaluation)) return;
-  finish(WorkKind::evaluation, project::evaluationStage(*project_, run, *rig, context()));
+  finish(WorkKind::evaluation, project::evaluationStage(*project_, run, *rig, stageContext(run)));
 }
 
 void StageWorker::runTestRamp(std::shared_ptr<WizardRig> rig, int channel, double current_mA,

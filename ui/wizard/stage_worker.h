@@ -14,6 +14,7 @@
 
 #include "project/rider_project.h"
 #include "project/stages.h"
+#include "project/test_kill_hook.h"
 #include "session/rig_ports.h"
 #include "wizard/wizard_rig.h"
 
@@ -55,11 +56,15 @@ class StageWorker : public QObject {
 
  private:
   project::StageContext context();
+  // context() for a stage call on `run`, with the test hook FESCYCLE_TEST_KILL_AT armed for
+  // it as `fescycle --headless` arms it (engine/project/test_kill_hook.h; unset: nothing).
+  project::StageContext stageContext(store::RowId run);
   void finish(WorkKind kind, const Result<project::StageOutcome>& outcome);
   bool ready(WorkKind kind);
 
   std::optional<project::RiderProject> project_;
   std::atomic<bool> cancel_{false};
+  project::TestKillHook kill_hook_;  // tests only; reads FESCYCLE_TEST_KILL_AT once
   std::chrono::steady_clock::time_point last_ride_{}, last_progress_{};
 };
 

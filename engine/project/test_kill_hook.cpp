@@ -1,11 +1,11 @@
-#include "test_kill_hook.h"
+#include "project/test_kill_hook.h"
 
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
-namespace fes::app {
+namespace fes::project {
 
 namespace {
 
@@ -35,16 +35,15 @@ TestKillHook::TestKillHook() {
   }
 }
 
-void TestKillHook::arm(project::StageContext* context, const project::NextStage& stage) {
-  if (kind_ == "training" && stage.stage == project::StageId::training) {
+void TestKillHook::arm(StageContext* context, const NextStage& stage) {
+  if (kind_ == "training" && stage.stage == StageId::training) {
     auto inner = context->episode;
     context->episode = [this, inner](int episode, int max_episodes, double r, double best) {
       if (inner) inner(episode, max_episodes, r, best);
       if (episode >= at_) killNow("training episode " + std::to_string(episode));
     };
   }
-  if (kind_ == "session" && stage.stage == project::StageId::session &&
-      stage.session_ordinal == session_) {
+  if (kind_ == "session" && stage.stage == StageId::session && stage.session_ordinal == session_) {
     samples_ = 0;
     auto inner = context->ride;
     context->ride = [this, inner](double t, double rpm, double angle) {
@@ -56,4 +55,4 @@ void TestKillHook::arm(project::StageContext* context, const project::NextStage&
   }
 }
 
-}  // namespace fes::app
+}  // namespace fes::project
