@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     QStringList raw;
     for (int i = 0; i < argc; ++i) raw << QString::fromLocal8Bit(argv[i]);
     if (fes::ui::wantsTherapist(raw)) {  // the therapist's workspace (ui/therapist/)
+      if (const int refused = fes::ui::therapistRefusal(raw); refused >= 0) return refused;
       QApplication app(argc, argv);
       QCoreApplication::setApplicationName("fescycle");
       QCoreApplication::setApplicationVersion(FES_VERSION);
@@ -63,6 +64,8 @@ int main(int argc, char** argv) {
         << "usage: fescycle [--gui] [--projects DIR] [--test-budget] [--seed N] "
            "[--screenshots DIR]\n"
            "       (the setup wizard; the default when a display exists)\n"
+           "       fescycle --therapist [--projects DIR] [PROJECT...]\n"
+           "       (the therapist's workspace)\n"
            "       fescycle [--headless [--setup FILE] [--muscles 2|3] [--seed N] "
            "[--beta B] [--finetune-beta B] [--cyclist PROFILE|SEED] [--out DIR] [--emg FILE.csv] "
            "[--assisted-start] [--max-episodes N] [--finetune-steps N] [--cql-weight W] "

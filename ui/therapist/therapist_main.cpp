@@ -8,6 +8,7 @@
 
 #include "project/rider_project.h"
 #include "therapist/therapist_window.h"
+#include "wizard/gui_main.h"
 
 namespace fes::ui {
 
@@ -19,6 +20,30 @@ QString projectFileOf(const QString& argument) {
   const QFileInfo info(argument);
   if (info.isDir()) return QDir(argument).filePath(QStringLiteral("fescycle.db"));
   return argument;
+}
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: fescycle --therapist [--projects DIR] [PROJECT...]\n"
+    "  The therapist's workspace: review, compare, adjust and approve a rider's\n"
+    "  stimulation patterns. PROJECT: a project file or a --headless --out folder\n"
+    "  (its fescycle.db); the first one is opened. --projects DIR also lists the\n"
+    "  *.fescycle projects of DIR.\n";
+
+}  // namespace
+
+int therapistRefusal(const QStringList& arguments) {
+  if (arguments.contains(QStringLiteral("--help")) || arguments.contains(QStringLiteral("-h"))) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (!displayAvailable() && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) {
+    std::cerr << "fescycle: --therapist opens a window and needs a display (DISPLAY or "
+                 "WAYLAND_DISPLAY; QT_QPA_PLATFORM=offscreen for a test)\n";
+    return 2;
+  }
+  return -1;
 }
 
 int runTherapist(const QStringList& arguments) {
