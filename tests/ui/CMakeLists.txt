@@ -20,3 +20,10 @@ if(TARGET test_therapist_workspace)
   target_compile_definitions(test_therapist_workspace PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
   add_dependencies(test_therapist_workspace fescycle)
 endif()
+
+# test_wizard_killed runs the real binary (`fescycle --gui --screenshots`), kills it with
+# FESCYCLE_TEST_KILL_AT and continues the rider in-process.
+if(TARGET test_wizard_killed)
+  target_compile_definitions(test_wizard_killed PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
+  add_dependencies(test_wizard_killed fescycle)
+endif()
