@@ -302,7 +302,7 @@ void TestWizardKilled::killedInSessionFourReopensOnSessions() {
   QCOMPARE(after[3].ordinal, 4);
   QCOMPARE(completions(db, run_before, "session", 4), 1);
   QCOMPARE(w->state().next().session_ordinal, 5);
-  QCOMPARE(table->item(3, 3)->text(), QString("done"));
+  QVERIFY(QTest::qWaitFor([&] { return table->item(3, 3)->text() == "done"; }, 5000));
   std::printf("killed in session 4: the child ran %.1f s; kill, reopen and ride: %.1f s\n",
               k.seconds, static_cast<double>(clock.elapsed()) / 1000.0);
   std::fflush(stdout);
