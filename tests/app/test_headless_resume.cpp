@@ -1,10 +1,9 @@
 // `fescycle --headless --out DIR` resumes DIR/fescycle.db after a crash: the process is
 // killed (SIGKILL, FESCYCLE_TEST_KILL_AT, engine/project/test_kill_hook.h) during training
 // or in the middle of session 4, and the same command run again continues from the last
-// completed stage -- training done once, sessions 1-3 untouched, session 4 ridden once -- and
-// ends
-// with patterns and recordings byte-identical to an uninterrupted run. An unfinished run
-// is not continued with other settings (exit 2, nothing written). Reduced budget: one
+// completed stage -- training done once, sessions 1-3 untouched, session 4 ridden once --
+// and ends with patterns and recordings byte-identical to an uninterrupted run. An unfinished
+// run is not continued with other settings (exit 2, nothing written). Reduced budget: one
 // learner, 10 episodes, 10 CQL steps, 5-s evaluations (a few seconds per run).
 #include <gtest/gtest.h>
 
