@@ -173,24 +173,31 @@ void RigPage::enableChannels() {
 
 void RigPage::initializePage() {
   enableChannels();
-  if (const auto chosen = state_.rigChoice()) {
-    const int index = cyclist_->findData(QString::fromStdString(chosen->cyclist));
-    if (index >= 0) {
-      cyclist_->setCurrentIndex(index);
-    } else {
-      cyclist_->setCurrentIndex(cyclist_->findData("seed"));
-      seed_->setValue(QString::fromStdString(chosen->cyclist).toInt());
-    }
-    for (size_t k = 0; k < current_.size(); ++k) {
-      current_[k]->setValue(chosen->stimulation.max_current_mA[k]);
-    }
-    pulse_width_->setValue(chosen->stimulation.pulse_width_us);
-    frequency_->setValue(chosen->stimulation.frequency_Hz);
-    real_time_->setChecked(chosen->real_time);
+  // the run's rig and stimulation (its settings hold what was chosen before)
+  const RigChoice chosen = state_.runRigChoice();
+  const int index = cyclist_->findData(QString::fromStdString(chosen.cyclist));
+  if (index >= 0) {
+    cyclist_->setCurrentIndex(index);
+  } else {
+    cyclist_->setCurrentIndex(cyclist_->findData("seed"));
+    seed_->setValue(QString::fromStdString(chosen.cyclist).toInt());
   }
-  status_->setText(
-      tr("A test ramp shows how a muscle responds before the sessions. The "
-         "EMERGENCY STOP button, Space and Esc stop it at once."));
+  for (size_t k = 0; k < current_.size(); ++k) {
+    current_[k]->setValue(chosen.stimulation.max_current_mA[k]);
+  }
+  pulse_width_->setValue(chosen.stimulation.pulse_width_us);
+  frequency_->setValue(chosen.stimulation.frequency_Hz);
+  real_time_->setChecked(chosen.real_time);
+  const project::NextStage n = state_.next();
+  const bool fixed = (n.stage == project::StageId::session && n.session_ordinal > 1) ||
+                     n.stage == project::StageId::finetuning ||
+                     n.stage == project::StageId::evaluation || n.stage == project::StageId::done;
+  status_->setText((fixed
+                        ? tr("Session 1 has been ridden with these settings, so they stay for this "
+                             "run. ")
+                        : QString()) +
+                   tr("A test ramp shows how a muscle responds before the sessions. The "
+                      "EMERGENCY STOP button, Space and Esc stop it at once."));
   focusLater(cyclist_);
 }
 

@@ -55,6 +55,13 @@ TrainPage::TrainPage(WizardState& state, QWidget* parent) : WizardPage(state, pa
   buttons->addWidget(start_);
   buttons->addWidget(cancel_);
   left->addLayout(buttons);
+  again_ = new QPushButton(tr("Start &over: learn again as a new run"), this);
+  again_->setAccessibleName(tr("Start over: learn again as a new run"));
+  again_->setToolTip(
+      tr("This run's pattern is learned already. A new run learns again with the choices "
+         "above; this run stays in the history."));
+  again_->setVisible(false);
+  left->addWidget(again_);
   bar_ = new QProgressBar(this);
   bar_->setRange(0, 1000);
   bar_->setAccessibleName(tr("Learning progress"));
@@ -84,6 +91,15 @@ TrainPage::TrainPage(WizardState& state, QWidget* parent) : WizardPage(state, pa
   applyControlSizes(this);
 
   connect(start_, &QPushButton::clicked, this, &TrainPage::start);
+  connect(again_, &QPushButton::clicked, this, [this] {
+    starting_over_ = true;
+    again_->setEnabled(false);
+    choices_->setEnabled(true);
+    start_->setEnabled(!state_.busy());
+    status_->setText(
+        tr("Choose, then start: a new run learns again; the current one stays in the history."));
+    start_->setFocus();
+  });
   connect(cancel_, &QPushButton::clicked, this, [this] {
     state_.cancel();
     status_->setText(tr("Cancelling..."));
@@ -124,12 +140,15 @@ TrainPage::TrainPage(WizardState& state, QWidget* parent) : WizardPage(state, pa
 
 void TrainPage::setRunning(bool running) {
   start_->setEnabled(!running);
+  again_->setVisible(false);
   cancel_->setEnabled(running);
   choices_->setEnabled(!running);
   if (running) cancel_->setFocus();
 }
 
 void TrainPage::initializePage() {
+  starting_over_ = false;
+  again_->setEnabled(true);
   if (const auto settings = state_.settings()) {
     (settings->options.muscles == 3 ? three_ : two_)->setChecked(true);
     (settings->options.beta < 0.5 ? speed_ : endurance_)->setChecked(true);
@@ -155,19 +174,32 @@ void TrainPage::start() {
   if (!settings || !setup) return;
   const int muscles = three_->isChecked() ? 3 : 2;
   const double beta = betaFor(speed_->isChecked() ? Purpose::speed : Purpose::endurance);
-  if (settings->options.muscles != muscles || settings->options.beta != beta) {
-    // a run's settings are fixed when it starts: a different choice is a new run (the
-    // earlier one stays in the project's history), with its model built again (~ms)
-    project::RunSettings changed = *settings;
-    changed.options = wizardPipelineOptions(state_.options(), muscles, beta);
-    QString error;
-    if (!state_.startRun(*setup, changed, &error)) {
+  QString error;
+  if (starting_over_) {
+    // the user asked for a new run: it learns again (its model built again, ~ms); the
+    // earlier run stays in the project's history with its rig and stimulation as a start
+    project::RunSettings fresh = *settings;
+    fresh.options.muscles = muscles;
+    fresh.options.beta = beta;
+    fresh.base_pattern_id.reset();  // the project's approved pattern now, if any
+    fresh.base_approval_id.reset();
+    if (!state_.startRun(*setup, fresh, &error)) {
       status_->setText(error);
       return;
     }
+    starting_over_ = false;
     const auto model = project::modelStage(state_.project(), *state_.run());
     if (!model) {
       status_->setText(QString::fromStdString(model.error()));
+      return;
+    }
+  } else if (settings->options.muscles != muscles || settings->options.beta != beta) {
+    // the run's settings change until training has run: the same run learns with them
+    project::RunSettings changed = *settings;
+    changed.options.muscles = muscles;
+    changed.options.beta = beta;
+    if (!state_.updateSettings(changed, &error)) {
+      status_->setText(error);
       return;
     }
   }
@@ -187,6 +219,8 @@ void TrainPage::showResult() {
   const pipeline::PipelineResult r = state_.result();
   start_->setEnabled(false);
   choices_->setEnabled(false);
+  again_->setVisible(true);
+  again_->setEnabled(!state_.busy());
   bar_->setValue(1000);
   bar_->setFormat(tr("done"));
   eta_->clear();

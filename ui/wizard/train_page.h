@@ -26,6 +26,10 @@ class TrainPage final : public WizardPage {
 
   QPushButton* startButton() const { return start_; }
   QPushButton* cancelButton() const { return cancel_; }
+  // after training: a new run that learns again (the current one stays in the history)
+  QPushButton* startOverButton() const { return again_; }
+  QRadioButton* threeMusclesButton() const { return three_; }
+  QRadioButton* speedButton() const { return speed_; }
   LearningCurveChart* chart() const { return chart_; }
   PatternDialWidget* dial() const { return dial_; }
 
@@ -40,6 +44,8 @@ class TrainPage final : public WizardPage {
   QRadioButton* endurance_ = nullptr;
   QPushButton* start_ = nullptr;
   QPushButton* cancel_ = nullptr;
+  QPushButton* again_ = nullptr;
+  bool starting_over_ = false;
   QProgressBar* bar_ = nullptr;
   QLabel* eta_ = nullptr;
   QLabel* status_ = nullptr;

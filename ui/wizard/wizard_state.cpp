@@ -1,22 +1,11 @@
 #include "wizard/wizard_state.h"
 
 #include <QDir>
-#include <QFile>
-#include <QJsonArray>
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <algorithm>
 #include <chrono>
 
 namespace fes::ui {
 namespace {
-
-// The rig choice lives beside the project file until the project can store it itself
-// (a run's rig and stimulation settings are fixed when the run starts, before the Rig
-// page; see ui/README.md).
-QString rigChoicePath(const std::string& project_path) {
-  return QString::fromStdString(project_path) + ".rig.json";
-}
 
 qint64 monotonicNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -26,39 +15,12 @@ qint64 monotonicNs() {
 
 }  // namespace
 
-std::string toJson(const RigChoice& choice) {
-  QJsonObject o;
-  o["backend"] = QString::fromStdString(choice.backend);
-  o["cyclist"] = QString::fromStdString(choice.cyclist);
-  QJsonArray currents;
-  for (double c : choice.stimulation.max_current_mA) currents.append(c);
-  o["max_current_mA"] = currents;
-  o["pulse_width_us"] = choice.stimulation.pulse_width_us;
-  o["frequency_Hz"] = choice.stimulation.frequency_Hz;
-  o["real_time"] = choice.real_time;
-  return QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString();
-}
-
-std::optional<RigChoice> rigChoiceFromJson(const std::string& text) {
-  const QJsonDocument doc = QJsonDocument::fromJson(QByteArray::fromStdString(text));
-  if (!doc.isObject()) return std::nullopt;
-  const QJsonObject o = doc.object();
-  RigChoice c;
-  c.backend = o["backend"].toString("virtual").toStdString();
-  c.cyclist = o["cyclist"].toString("typical").toStdString();
-  const QJsonArray currents = o["max_current_mA"].toArray();
-  if (currents.size() != session::kStimulationChannels) return std::nullopt;
-  for (int k = 0; k < session::kStimulationChannels; ++k) {
-    c.stimulation.max_current_mA[static_cast<size_t>(k)] = currents[k].toDouble();
-  }
-  c.stimulation.pulse_width_us = o["pulse_width_us"].toDouble(c.stimulation.pulse_width_us);
-  c.stimulation.frequency_Hz = o["frequency_Hz"].toDouble(c.stimulation.frequency_Hz);
-  c.real_time = o["real_time"].toBool(true);
-  return c;
+std::string rigSpecOf(const RigChoice& choice) {
+  return choice.backend == "virtual" ? choice.cyclist : "device:" + choice.backend;
 }
 
 WizardState::WizardState(WizardConfig options, QObject* parent)
-    : QObject(parent), options_(std::move(options)) {
+    : QObject(parent), options_(std::move(options)), real_time_(!options_.test_budget) {
   qRegisterMetaType<fes::ui::WorkKind>("fes::ui::WorkKind");
   worker_ = new StageWorker();
   worker_->moveToThread(&thread_);
@@ -140,7 +102,6 @@ bool WizardState::startRun(const Setup& setup, const project::RunSettings& setti
   }
   rig_.reset();
   rig_choice_.reset();
-  QFile::remove(rigChoicePath(project_->path()));
   emit projectChanged();
   return true;
 }
@@ -168,6 +129,25 @@ std::optional<project::RunSettings> WizardState::settings() const {
   return s.value();
 }
 
+bool WizardState::updateSettings(const project::RunSettings& settings, QString* error) {
+  const auto r = run();
+  if (!r) {
+    *error = tr("There is no measured setup yet.");
+    return false;
+  }
+  if (busy()) {
+    *error = tr("Wait until the current work has finished.");
+    return false;
+  }
+  auto updated = project_->updateRunSettings(*r, settings);
+  if (!updated) {
+    *error = QString::fromStdString(updated.error());
+    return false;
+  }
+  if (updated.value()) emit projectChanged();
+  return true;
+}
+
 pipeline::PipelineResult WizardState::result() const {
   const auto r = run();
   if (!r) return {};
@@ -192,25 +172,39 @@ devices::SafetyLimits WizardState::limitsFor(const RigChoice& choice) {
   return limits;
 }
 
-bool WizardState::buildRig(const RigChoice& choice, QString* error) {
+std::shared_ptr<WizardRig> WizardState::buildRig(const RigChoice& choice, QString* error) const {
   const auto measured = setup();
   if (!measured) {
     *error = tr("There is no measured setup yet.");
-    return false;
+    return nullptr;
   }
   if (choice.backend != "virtual") {
     *error = tr("Real devices are not available in this version.");
-    return false;
+    return nullptr;
   }
   auto rig =
       PacedVirtualRig::create(*measured, choice.cyclist, choice.stimulation, limitsFor(choice));
   if (!rig) {
     *error = QString::fromStdString(rig.error());
-    return false;
+    return nullptr;
   }
   rig.value()->setRealTime(choice.real_time);
-  rig_ = std::move(rig).value();
-  return true;
+  return std::shared_ptr<WizardRig>(std::move(rig).value());
+}
+
+RigChoice WizardState::runRigChoice() const {
+  RigChoice c;
+  c.real_time = real_time_;
+  const auto s = settings();
+  if (!s) return c;
+  const std::string& spec = s->rig_spec;
+  if (spec.rfind("device:", 0) == 0) {
+    c.backend = spec.substr(7);
+  } else {
+    c.cyclist = spec;
+  }
+  c.stimulation = s->options.stimulation;
+  return c;
 }
 
 bool WizardState::setRigChoice(const RigChoice& choice, QString* error) {
@@ -218,31 +212,46 @@ bool WizardState::setRigChoice(const RigChoice& choice, QString* error) {
     *error = tr("Wait until the current work has finished.");
     return false;
   }
-  // the same choice keeps the rig (and the virtual rider's fatigue): only the pace changes
-  if (rig_ && rig_choice_ && rig_choice_->backend == choice.backend &&
-      rig_choice_->cyclist == choice.cyclist &&
-      rig_choice_->stimulation.max_current_mA == choice.stimulation.max_current_mA &&
-      rig_choice_->stimulation.pulse_width_us == choice.stimulation.pulse_width_us &&
-      rig_choice_->stimulation.frequency_Hz == choice.stimulation.frequency_Hz) {
-    rig_->setRealTime(choice.real_time);
-  } else if (!buildRig(choice, error)) {
+  auto current = settings();
+  if (!current) {
+    *error = tr("There is no measured setup yet.");
     return false;
   }
+  // the same rig and stimulation keep the rig (and the virtual rider's fatigue): only the
+  // pace changes
+  const bool same = rig_ && rig_choice_ && rig_choice_->backend == choice.backend &&
+                    rig_choice_->cyclist == choice.cyclist &&
+                    rig_choice_->stimulation.max_current_mA == choice.stimulation.max_current_mA &&
+                    rig_choice_->stimulation.pulse_width_us == choice.stimulation.pulse_width_us &&
+                    rig_choice_->stimulation.frequency_Hz == choice.stimulation.frequency_Hz;
+  std::shared_ptr<WizardRig> rig = same ? rig_ : buildRig(choice, error);
+  if (!rig) return false;
+  project::RunSettings wanted = *current;
+  wanted.rig_spec = rigSpecOf(choice);
+  wanted.options.stimulation = choice.stimulation;
+  if (!updateSettings(wanted, error)) return false;
+  rig->setRealTime(choice.real_time);
+  rig_ = std::move(rig);
   rig_choice_ = choice;
-  QFile file(rigChoicePath(project_->path()));
-  if (file.open(QIODevice::WriteOnly | QIODevice::Truncate)) {
-    file.write(QByteArray::fromStdString(toJson(choice)));
-  }
+  real_time_ = choice.real_time;
   return true;
 }
 
 void WizardState::loadRigChoice() {
   rig_choice_.reset();
-  QFile file(rigChoicePath(project_->path()));
-  if (!file.open(QIODevice::ReadOnly)) return;
-  rig_choice_ = rigChoiceFromJson(file.readAll().toStdString());
+  // once session 1 has been ridden, the run's rig and stimulation are fixed: rebuild that
+  // rig; before, the Rig page shows them to confirm (or change)
+  const project::NextStage n = next();
+  const bool ridden = (n.stage == project::StageId::session && n.session_ordinal > 1) ||
+                      n.stage == project::StageId::finetuning ||
+                      n.stage == project::StageId::evaluation || n.stage == project::StageId::done;
+  if (!ridden) return;
+  const RigChoice c = runRigChoice();
   QString ignored;
-  if (rig_choice_ && !buildRig(*rig_choice_, &ignored)) rig_choice_.reset();
+  if (auto rig = buildRig(c, &ignored)) {
+    rig_ = std::move(rig);
+    rig_choice_ = c;
+  }
 }
 
 bool WizardState::runOnWorker(WorkKind kind, std::function<void(StageWorker&)> task) {

@@ -18,8 +18,9 @@
 
 namespace fes::ui {
 
-// The Rig page's choice, kept with the project as a note ("wizard rig: {json}") so a
-// resumed project rides on the same rig with the same limits.
+// The Rig page's choice. The rig and the stimulation are the run's settings (rig_spec,
+// options.stimulation), stored with updateRunSettings, so a resumed project rides on the
+// same rig with the same limits; the pace (real time or fast) is this window's only.
 struct RigChoice {
   std::string backend = "virtual";
   std::string cyclist = "typical";  // profile or seed
@@ -27,8 +28,8 @@ struct RigChoice {
   bool real_time = true;
   bool operator==(const RigChoice&) const = default;
 };
-std::string toJson(const RigChoice& choice);
-std::optional<RigChoice> rigChoiceFromJson(const std::string& text);
+// The run's rig_spec of a choice: the cyclist for the virtual rig, else "device:<backend>".
+std::string rigSpecOf(const RigChoice& choice);
 
 class WizardState : public QObject {
   Q_OBJECT
@@ -49,12 +50,21 @@ class WizardState : public QObject {
   [[nodiscard]] project::NextStage next() const;  // measure when there is no run
   [[nodiscard]] std::optional<Setup> setup() const;
   [[nodiscard]] std::optional<project::RunSettings> settings() const;
+  // updateRunSettings of the current run (the Learn page's muscles and purpose); the
+  // engine's message when a stage that used a changed field has completed.
+  bool updateSettings(const project::RunSettings& settings, QString* error);
   // loadRunResult of the current run (empty result without a run)
   [[nodiscard]] pipeline::PipelineResult result() const;
   [[nodiscard]] QString riderName() const;
 
-  // The rig: chosen on the Rig page, kept as a note, rebuilt on resume.
+  // The rig: chosen on the Rig page (or, on resume, the run's once session 1 has been
+  // ridden with it), built; empty until then.
   [[nodiscard]] std::optional<RigChoice> rigChoice() const { return rig_choice_; }
+  // The current run's rig and stimulation as its settings hold them (the defaults without
+  // a run), with this window's pace: what the Rig page shows.
+  [[nodiscard]] RigChoice runRigChoice() const;
+  // Stores the choice in the run's settings (refused, with the engine's message, once
+  // session 1 has been ridden with other ones) and builds the rig.
   bool setRigChoice(const RigChoice& choice, QString* error);
   std::shared_ptr<WizardRig> rig() const { return rig_; }
   // The limits the safety layer enforces for a choice: the device's, with each channel's
@@ -90,11 +100,12 @@ class WizardState : public QObject {
 
  private:
   void loadRigChoice();
-  bool buildRig(const RigChoice& choice, QString* error);
+  std::shared_ptr<WizardRig> buildRig(const RigChoice& choice, QString* error) const;
 
   WizardConfig options_;
   std::optional<project::RiderProject> project_;
   std::optional<RigChoice> rig_choice_;
+  bool real_time_ = true;  // the pace of the sessions, this window's only
   std::shared_ptr<WizardRig> rig_;
   QThread thread_;
   StageWorker* worker_ = nullptr;
