@@ -1,0 +1,476 @@
+// The RehaStim1 driver end to end over a pseudo-terminal: a fake stimulator on the
+// master side parses every packet with the ScienceMode1 decoder, checks it against the
+// protocol (an update only after an init, with the init's channel count and timing) and
+// answers acknowledgements (or errors, late, or not at all, as configured); the driver
+// opens the slave as it would /dev/ttyUSB0. The update round trip, the acknowledgement
+// timeout and the stop's delivery are measured and printed; only generous bounds are
+// asserted (a loaded 2-core CI box).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "rehastim/rehastim_stimulator.h"
+#include "rehastim/sciencemode1_codec.h"
+#include "rehastim/serial_port.h"
+
+namespace {
+
+namespace sm = fes::devices::sciencemode1;
+namespace session = fes::session;
+using fes::devices::RehaStimConfig;
+using fes::devices::RehaStimPulse;
+using fes::devices::RehaStimStimulator;
+using fes::devices::SerialPort;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+double ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
+
+// What the fake answers to packets of one kind.
+enum class Answer { ok, error, late, none };
+
+struct Received {
+  sm::ParsedFrame frame;
+  Clock::time_point at;
+};
+
+class FakeRehaStim {
+ public:
+  FakeRehaStim() {
+    char name[128] = {};
+    if (openpty(&master_, &slave_, name, nullptr, nullptr) != 0) {
+      ADD_FAILURE() << "openpty failed";
+      return;
+    }
+    slave_path_ = name;
+    termios tio{};
+    tcgetattr(slave_, &tio);
+    cfmakeraw(&tio);  // no echo before the driver sets the port up itself
+    tcsetattr(slave_, TCSANOW, &tio);
+    fcntl(master_, F_SETFL, fcntl(master_, F_GETFL) | O_NONBLOCK);
+    for (auto& a : answers_) a = Answer::ok;
+    thread_ = std::thread([this] { run(); });
+  }
+  ~FakeRehaStim() {
+    quit_ = true;
+    if (thread_.joinable()) thread_.join();
+    if (slave_ >= 0) close(slave_);
+    if (master_ >= 0) close(master_);
+  }
+
+  const std::string& slavePath() const { return slave_path_; }
+  void answer(sm::CommandKind kind, Answer how) { answers_[static_cast<size_t>(kind)] = how; }
+  void lateBy(std::chrono::milliseconds delay) { late_ms_ = static_cast<int>(delay.count()); }
+  std::vector<Received> received() const {
+    const std::lock_guard lock(mutex_);
+    return received_;
+  }
+  std::vector<std::string> violations() const {
+    const std::lock_guard lock(mutex_);
+    return violations_;
+  }
+  size_t count() const {
+    const std::lock_guard lock(mutex_);
+    return received_.size();
+  }
+  void clear() {
+    const std::lock_guard lock(mutex_);
+    received_.clear();
+  }
+  // Waits until at least n packets arrived; false after `timeout`.
+  bool waitFor(size_t n, std::chrono::milliseconds timeout) const {
+    const auto until = Clock::now() + timeout;
+    while (Clock::now() < until) {
+      if (count() >= n) return true;
+      std::this_thread::sleep_for(200us);
+    }
+    return count() >= n;
+  }
+  bool stimulating() const { return initialised_; }
+
+ private:
+  void run() {
+    std::vector<sm::ParsedFrame> frames;
+    uint8_t buffer[256];
+    while (!quit_) {
+      pollfd pfd{master_, POLLIN, 0};
+      if (poll(&pfd, 1, 10) <= 0) continue;
+      const ssize_t n = read(master_, buffer, sizeof buffer);
+      if (n <= 0) continue;
+      const auto at = Clock::now();
+      frames.clear();
+      parser_.feed(std::span<const uint8_t>(buffer, static_cast<size_t>(n)), frames);
+      for (auto& f : frames) handle(f, at);
+    }
+  }
+
+  // The device's side of the protocol: what it would accept.
+  void handle(sm::ParsedFrame& frame, Clock::time_point at) {
+    std::string problem = frame.error;
+    if (frame.command) {
+      if (const auto* init = std::get_if<sm::InitFields>(&*frame.command)) {
+        init_ = *init;
+        initialised_ = true;
+      } else if (const auto* update = std::get_if<sm::UpdateFields>(&*frame.command)) {
+        problem = initialised_ ? sm::validateUpdateForInit(*update, init_)
+                               : "update while not initialised";
+      } else if (std::holds_alternative<sm::StopFields>(*frame.command)) {
+        initialised_ = false;
+      }
+    }
+    const Answer how = answers_[static_cast<size_t>(frame.kind)];
+    {
+      const std::lock_guard lock(mutex_);
+      if (!problem.empty()) violations_.push_back(problem);
+      received_.push_back({frame, at});
+    }
+    if (how == Answer::none) return;
+    if (how == Answer::late)
+      std::this_thread::sleep_for(std::chrono::milliseconds(late_ms_.load()));
+    const uint8_t ack =
+        sm::encodeAcknowledgement(frame.kind, how != Answer::error && problem.empty());
+    (void)!write(master_, &ack, 1);
+  }
+
+  int master_ = -1;
+  int slave_ = -1;  // kept open: the master never sees a hang-up between driver opens
+  std::string slave_path_;
+  std::thread thread_;
+  std::atomic<bool> quit_{false};
+  std::array<std::atomic<Answer>, 4> answers_;
+  std::atomic<int> late_ms_{100};
+  sm::FrameParser parser_;
+  sm::InitFields init_;
+  std::atomic<bool> initialised_{false};
+  mutable std::mutex mutex_;
+  std::vector<Received> received_;
+  std::vector<std::string> violations_;
+};
+
+RehaStimConfig configFor(const FakeRehaStim& fake) {
+  RehaStimConfig config;
+  config.port_path = fake.slavePath();
+  return config;
+}
+
+// Right quadriceps 60 mA 300 us, left hamstrings 41 mA 250 us, 40 Hz.
+session::StimulationCommand twoChannels() {
+  session::StimulationCommand c;
+  c.channels[session::channelOf(0, fes::MuscleGroup::quadriceps)] = {60.0, 300.0};
+  c.channels[session::channelOf(1, fes::MuscleGroup::hamstrings)] = {41.0, 250.0};
+  c.frequency_Hz = 40.0;
+  return c;
+}
+
+TEST(RehaStimSerial, DevicePulsesRoundDownToTheDeviceSteps) {
+  using fes::devices::toDevicePulse;
+  EXPECT_EQ(toDevicePulse({41.0, 250.0}), (RehaStimPulse{40, 250}));
+  EXPECT_EQ(toDevicePulse({41.99, 250.9}), (RehaStimPulse{40, 250}));
+  EXPECT_EQ(toDevicePulse({42.0, 20.0}), (RehaStimPulse{42, 20}));
+  EXPECT_EQ(toDevicePulse({127.0, 500.0}), (RehaStimPulse{126, 500}));
+  EXPECT_EQ(toDevicePulse({300.0, 900.0}), (RehaStimPulse{126, 500}));
+  EXPECT_EQ(toDevicePulse({1.9, 300.0}), (RehaStimPulse{0, 0}));  // below one step: no pulse
+  EXPECT_EQ(toDevicePulse({60.0, 19.9}), (RehaStimPulse{0, 0}));  // below 20 us: no pulse
+  EXPECT_EQ(toDevicePulse({0.0, 0.0}), (RehaStimPulse{0, 0}));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(toDevicePulse({nan, 300.0}));
+  EXPECT_FALSE(toDevicePulse({60.0, inf}));
+  EXPECT_FALSE(toDevicePulse({-1.0, 300.0}));
+  // never above the command, whatever it is
+  for (double i = 0.0; i <= 140.0; i += 0.37) {
+    for (double w = 0.0; w <= 600.0; w += 3.1) {
+      const auto p = toDevicePulse({i, w}).value();
+      ASSERT_LE(p.current_mA, i);
+      ASSERT_LE(p.pulse_width_us, w);
+      ASSERT_EQ(p.current_mA % 2, 0);
+      ASSERT_TRUE(p.pulse_width_us == 0 || (p.pulse_width_us >= 20 && p.pulse_width_us <= 500));
+      ASSERT_EQ(p.current_mA == 0, p.pulse_width_us == 0);
+    }
+  }
+}
+
+TEST(RehaStimSerial, ConfigAndPortErrorsNameTheFieldOrPath) {
+  RehaStimConfig config;
+  config.port_path = "/dev/ttyUSB_nonexistent_17";
+  auto missing = RehaStimStimulator::open(config);
+  ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().rfind("RehaStim1: /dev/ttyUSB_nonexistent_17: cannot open: ", 0), 0u)
+      << missing.error();
+  EXPECT_EQ(SerialPort::open("/dev/null").error(), "/dev/null: not a serial port (not a terminal)");
+  config.channel_map = {1, 2, 3, 4, 5, 9};
+  EXPECT_EQ(fes::devices::validateRehaStimConfig(config),
+            "RehaStim1: channel_map[5] = 9 is outside [0, 8] (0 = not wired)");
+  config.channel_map = {1, 2, 3, 1, 5, 6};
+  EXPECT_EQ(fes::devices::validateRehaStimConfig(config),
+            "RehaStim1: channel_map[3] = 1: that RehaStim channel is already mapped");
+  config.channel_map = {1, 2, 3, 4, 5, 6};
+  config.ack_timeout = 0ms;
+  EXPECT_EQ(fes::devices::validateRehaStimConfig(config),
+            "RehaStim1: ack_timeout = 0 ms is outside [1, 10000] ms");
+}
+
+TEST(RehaStimSerial, PseudoTerminalOpensAs115200_8N2) {
+  FakeRehaStim fake;
+  auto port = SerialPort::open(fake.slavePath());
+  ASSERT_TRUE(port) << port.error();
+  EXPECT_TRUE(port.value().isPseudoTerminal());
+  std::printf("pty %s: RTS/CTS %s\n", fake.slavePath().c_str(),
+              port.value().hardwareFlowControl() ? "kept in termios (no modem lines on a pty)"
+                                                 : "refused, opened without it");
+}
+
+TEST(RehaStimSerial, PortWritesTimeOutWhenNothingDrainsAndReportsAHangUp) {
+  int master = -1;
+  int slave = -1;
+  char name[128] = {};
+  ASSERT_EQ(openpty(&master, &slave, name, nullptr, nullptr), 0);
+  auto opened = SerialPort::open(name);
+  ASSERT_TRUE(opened) << opened.error();
+  SerialPort port = std::move(opened).value();
+  // nobody reads the master side: the line's buffer fills as it would with CTS held off
+  const std::vector<uint8_t> block(1 << 20, 0x41);
+  const auto t0 = Clock::now();
+  const std::string error = port.write(block, 50ms);
+  const double waited_ms = ms(Clock::now() - t0);
+  EXPECT_EQ(error.rfind(std::string(name) + ": write timed out after 50 ms (", 0), 0u) << error;
+  EXPECT_GE(waited_ms, 49.0);
+  EXPECT_LT(waited_ms, 50.0 + 500.0);
+  std::array<uint8_t, 4> buffer{};
+  auto nothing = port.read(buffer, 20ms);
+  ASSERT_TRUE(nothing) << nothing.error();
+  EXPECT_EQ(nothing.value(), 0u);
+  std::printf("write timeout 50 ms on a full line: returned after %.1f ms\n", waited_ms);
+  // the other end goes away (a pulled USB cable): reads fail, naming the port
+  close(slave);
+  close(master);
+  auto gone = port.read(buffer, 200ms);
+  ASSERT_FALSE(gone);
+  EXPECT_EQ(gone.error().rfind(std::string(name) + ": ", 0), 0u) << gone.error();
+}
+
+TEST(RehaStimSerial, InitThenUpdatesAreTheExpectedBytesAndRoundTripIsMeasured) {
+  FakeRehaStim fake;
+  auto opened = RehaStimStimulator::open(configFor(fake));
+  ASSERT_TRUE(opened) << opened.error();
+  auto& stim = *opened.value();
+  EXPECT_EQ(stim.describe(), "RehaStim1 on " + fake.slavePath());
+
+  ASSERT_TRUE(stim.apply(twoChannels())) << stim.deviceFault();
+  ASSERT_TRUE(fake.waitFor(2, 1000ms));
+  auto got = fake.received();
+  ASSERT_EQ(got.size(), 2u);
+  // RehaStim channels 1 and 5 (Stim 0x11), Group_Time 3 (t2 3 ms), Main_Time 48 (40 Hz):
+  // check = 0 + 17 + 0 + 3 + 48 = 68 mod 8 = 4
+  EXPECT_EQ(got[0].frame.bytes, (sm::Bytes{0x90, 0x04, 0x20, 0x00, 0x30, 0x30}));
+  // (0, 300, 60) (0, 250, 40: 41 mA rounded down); check = 650 mod 32 = 10
+  EXPECT_EQ(got[1].frame.bytes, (sm::Bytes{0xAA, 0x02, 0x2C, 0x3C, 0x01, 0x7A, 0x28}));
+
+  // 300 updates of the same channel list: updates only, each one acknowledged
+  std::vector<double> round_trip_ms;
+  std::vector<double> apply_ms;
+  for (int i = 0; i < 300; ++i) {
+    auto c = twoChannels();
+    c.channels[0].current_mA = 20.0 + (i % 50);
+    const auto t0 = Clock::now();
+    ASSERT_TRUE(stim.apply(c)) << stim.deviceFault();
+    apply_ms.push_back(ms(Clock::now() - t0));
+    round_trip_ms.push_back(stim.lastUpdateRoundTrip_s() * 1000.0);
+  }
+  ASSERT_TRUE(fake.waitFor(302, 1000ms));
+  got = fake.received();
+  ASSERT_EQ(got.size(), 302u);
+  for (int i = 0; i < 300; ++i) {
+    const auto& f = got[static_cast<size_t>(2 + i)].frame;
+    ASSERT_EQ(f.kind, sm::CommandKind::update) << i;
+    const int current = 2 * ((20 + (i % 50)) / 2);
+    const auto expected = sm::encodeUpdate(sm::UpdateFields{{{0, 300, current}, {0, 250, 40}}});
+    ASSERT_EQ(f.bytes, expected.value()) << i;
+  }
+  EXPECT_EQ(stim.updatesSent(), 301);
+  std::sort(round_trip_ms.begin(), round_trip_ms.end());
+  std::sort(apply_ms.begin(), apply_ms.end());
+  std::printf(
+      "update round trip over the pty (300 updates): median %.3f ms, p99 %.3f ms, "
+      "max %.3f ms; apply() median %.3f ms\n",
+      round_trip_ms[150], round_trip_ms[296], round_trip_ms.back(), apply_ms[150]);
+  EXPECT_LT(round_trip_ms[150], 25.0);  // generous: the fake answers at once
+
+  // a new frequency and a new channel set each re-initialise; nothing pulsing -> stop
+  fake.clear();
+  auto c = twoChannels();
+  c.frequency_Hz = 30.0;  // Main_Time 65 (29.85 Hz, never faster)
+  ASSERT_TRUE(stim.apply(c));
+  c.channels[session::channelOf(1, fes::MuscleGroup::gluteus_maximus)] = {80.0,
+                                                                          400.0};  // channel 6
+  ASSERT_TRUE(stim.apply(c));
+  ASSERT_TRUE(stim.apply(session::StimulationCommand{}));
+  ASSERT_TRUE(stim.apply(session::StimulationCommand{}));  // already stopped: nothing sent
+  ASSERT_TRUE(fake.waitFor(5, 1000ms));
+  std::this_thread::sleep_for(20ms);
+  got = fake.received();
+  ASSERT_EQ(got.size(), 5u);
+  const auto init_30Hz = std::get<sm::InitFields>(*got[0].frame.command);
+  EXPECT_EQ(init_30Hz, (sm::InitFields{0, 0x11, 0, 3, 65}));
+  EXPECT_EQ(got[1].frame.kind, sm::CommandKind::update);
+  const auto init_3ch = std::get<sm::InitFields>(*got[2].frame.command);
+  EXPECT_EQ(init_3ch, (sm::InitFields{0, 0x31, 0, 3, 65}));
+  EXPECT_EQ(std::get<sm::UpdateFields>(*got[3].frame.command),
+            (sm::UpdateFields{{{0, 300, 60}, {0, 250, 40}, {0, 400, 80}}}));
+  EXPECT_EQ(got[4].frame.bytes, sm::Bytes{0xC0});
+  EXPECT_TRUE(fake.violations().empty()) << fake.violations().front();
+  EXPECT_EQ(stim.deviceFault(), "");
+}
+
+TEST(RehaStimSerial, ErrorAcknowledgementFailsApplyWithTheDevicesFault) {
+  FakeRehaStim fake;
+  auto stim = RehaStimStimulator::open(configFor(fake)).value();
+  ASSERT_TRUE(stim->apply(twoChannels()));
+  fake.answer(sm::CommandKind::update, Answer::error);
+  EXPECT_FALSE(stim->apply(twoChannels()));
+  EXPECT_EQ(stim->deviceFault(), "RehaStim1 on " + fake.slavePath() +
+                                     ": error acknowledgement of the update (byte 0x40)");
+  // the fault holds: nothing more is sent until it is cleared
+  ASSERT_TRUE(fake.waitFor(3, 1000ms));
+  EXPECT_FALSE(stim->apply(twoChannels()));
+  std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(fake.count(), 3u);
+  // cleared: starts over with an init
+  fake.answer(sm::CommandKind::update, Answer::ok);
+  stim->clearFault();
+  EXPECT_EQ(stim->deviceFault(), "");
+  ASSERT_TRUE(stim->apply(twoChannels())) << stim->deviceFault();
+  ASSERT_TRUE(fake.waitFor(5, 1000ms));
+  EXPECT_EQ(fake.received()[3].frame.kind, sm::CommandKind::init);
+  // an error to the init is the same
+  fake.answer(sm::CommandKind::init, Answer::error);
+  auto c = twoChannels();
+  c.frequency_Hz = 20.0;
+  EXPECT_FALSE(stim->apply(c));
+  EXPECT_NE(stim->deviceFault().find("error acknowledgement of the init (byte 0x00)"),
+            std::string::npos);
+}
+
+TEST(RehaStimSerial, NoAcknowledgementTimesOutWithinTheConfiguredTime) {
+  FakeRehaStim fake;
+  auto config = configFor(fake);
+  config.ack_timeout = 30ms;
+  auto stim = RehaStimStimulator::open(config).value();
+  ASSERT_TRUE(stim->apply(twoChannels()));
+  fake.answer(sm::CommandKind::update, Answer::none);
+  auto t0 = Clock::now();
+  EXPECT_FALSE(stim->apply(twoChannels()));
+  const double silent_ms = ms(Clock::now() - t0);
+  EXPECT_EQ(stim->deviceFault(),
+            "RehaStim1 on " + fake.slavePath() + ": no acknowledgement of the update within 30 ms");
+  // an answer later than the timeout is the same as none
+  stim->clearFault();
+  fake.answer(sm::CommandKind::update, Answer::late);
+  fake.lateBy(80ms);
+  t0 = Clock::now();
+  EXPECT_FALSE(stim->apply(twoChannels()));
+  const double late_ms = ms(Clock::now() - t0);
+  // (after clearFault the init goes first and is answered at once; the update late)
+  EXPECT_EQ(stim->deviceFault(),
+            "RehaStim1 on " + fake.slavePath() + ": no acknowledgement of the update within 30 ms");
+  std::printf("ack timeout 30 ms: no answer -> apply false after %.1f ms; late answer -> %.1f ms\n",
+              silent_ms, late_ms);
+  EXPECT_GE(silent_ms, 29.0);
+  EXPECT_LT(silent_ms, 30.0 + 500.0);  // generous: a loaded CI box
+  EXPECT_GE(late_ms, 29.0);
+  EXPECT_LT(late_ms, 30.0 + 500.0);
+}
+
+TEST(RehaStimSerial, StopAllSendsTheStopByteAtOnceFromAnyThread) {
+  FakeRehaStim fake;
+  auto stim = RehaStimStimulator::open(configFor(fake)).value();
+  ASSERT_TRUE(stim->apply(twoChannels()));
+  ASSERT_TRUE(fake.waitFor(2, 1000ms));
+  Clock::time_point t0;
+  double call_ms = 0.0;
+  std::thread other([&] {
+    t0 = Clock::now();
+    stim->stopAll();
+    call_ms = ms(Clock::now() - t0);
+  });
+  other.join();
+  ASSERT_TRUE(fake.waitFor(3, 1000ms));
+  auto got = fake.received();
+  EXPECT_EQ(got[2].frame.bytes, sm::Bytes{0xC0});
+  const double delivered_ms = ms(got[2].at - t0);
+  EXPECT_FALSE(fake.stimulating());
+  // the next command starts over with an init (the stop's acknowledgement is skipped)
+  ASSERT_TRUE(stim->apply(twoChannels())) << stim->deviceFault();
+  ASSERT_TRUE(fake.waitFor(5, 1000ms));
+  got = fake.received();
+  EXPECT_EQ(got[3].frame.kind, sm::CommandKind::init);
+  EXPECT_EQ(got[4].frame.kind, sm::CommandKind::update);
+
+  // a stop while apply() waits for an acknowledgement that never comes: not blocked by it,
+  // and the stop wins (apply returns without a fault, the device stays stopped)
+  fake.answer(sm::CommandKind::update, Answer::none);
+  std::atomic<bool> applied{false};
+  std::thread session_thread([&] { applied = stim->apply(twoChannels()); });
+  ASSERT_TRUE(fake.waitFor(6, 1000ms));
+  const auto t1 = Clock::now();
+  stim->stopAll();
+  const double pending_call_ms = ms(Clock::now() - t1);
+  session_thread.join();
+  ASSERT_TRUE(fake.waitFor(7, 1000ms));
+  got = fake.received();
+  EXPECT_EQ(got[6].frame.bytes, sm::Bytes{0xC0});
+  EXPECT_TRUE(applied.load());
+  EXPECT_EQ(stim->deviceFault(), "");
+  EXPECT_FALSE(fake.stimulating());
+  std::printf(
+      "stopAll: call %.3f ms, 0xC0 at the device %.3f ms after the call; during a "
+      "pending acknowledgement: call %.3f ms\n",
+      call_ms, delivered_ms, pending_call_ms);
+  EXPECT_LT(call_ms, 100.0);  // generous; bounded by stop_lock_timeout + stop_write_timeout
+  EXPECT_LT(pending_call_ms, 100.0);
+}
+
+TEST(RehaStimSerial, RefusedCommandsSendNothing) {
+  FakeRehaStim fake;
+  auto stim = RehaStimStimulator::open(configFor(fake)).value();
+  auto c = twoChannels();
+  c.channels[2].current_mA = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(stim->apply(c));
+  EXPECT_EQ(stim->deviceFault().substr(stim->deviceFault().find(": ") + 2),
+            "command refused: channel 2 current nan mA, width 0.000000 us (need finite, >= 0)");
+  stim->clearFault();
+  c = twoChannels();
+  c.frequency_Hz = 500.0;
+  EXPECT_FALSE(stim->apply(c));
+  EXPECT_NE(stim->deviceFault().find("frequency = 500.000000 Hz is outside"), std::string::npos);
+  std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(fake.count(), 0u);
+}
+
+TEST(RehaStimSerial, ClosingTheDriverWhileStimulatingStopsTheDevice) {
+  FakeRehaStim fake;
+  {
+    auto stim = RehaStimStimulator::open(configFor(fake)).value();
+    ASSERT_TRUE(stim->apply(twoChannels()));
+  }
+  ASSERT_TRUE(fake.waitFor(3, 1000ms));
+  EXPECT_EQ(fake.received()[2].frame.bytes, sm::Bytes{0xC0});
+}
+
+}  // namespace
