@@ -8,3 +8,4 @@ target_link_libraries(fescycle PRIVATE fescycle_ui fescycle_devices fescycle_eng
 target_compile_definitions(fescycle PRIVATE FES_VERSION="${PROJECT_VERSION}"
   FES_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 install(TARGETS fescycle RUNTIME DESTINATION bin)
+add_subdirectory(bike_sim)
