@@ -57,3 +57,25 @@ target_include_directories(test_gui_window PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(test_gui_window PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
 add_dependencies(test_gui_window fescycle)
 gtest_discover_tests(test_gui_window DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# Two-process tests on the loopback device bus: the fescycle-bike-sim binary as a child,
+# the controller side (fescycle_dds) in the test; each test its own DDS domain.
+file(GLOB FES_DDS_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_dds_*.cpp)
+foreach(test_source IN LISTS FES_DDS_APP_TESTS)
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE fescycle_dds fes_warnings GTest::gtest_main)
+  target_compile_definitions(${test_name} PRIVATE FES_BIKE_SIM_BIN="$<TARGET_FILE:fescycle-bike-sim>"
+    FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+  add_dependencies(${test_name} fescycle-bike-sim)
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS dds)
+endforeach()
+
+# `fescycle --headless` on SIGTERM / SIGINT during a session: stop first, exit 143 / 130,
+# data so far kept, the rerun completes.
+add_executable(test_headless_signal test_headless_signal.cpp)
+target_link_libraries(test_headless_signal PRIVATE fescycle_engine fes_warnings
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_headless_signal PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
+add_dependencies(test_headless_signal fescycle)
+gtest_discover_tests(test_headless_signal DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
