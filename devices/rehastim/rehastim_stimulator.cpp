@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 #include <utility>
 
 namespace fes::devices {
@@ -105,11 +106,18 @@ void RehaStimStimulator::writePendingStop() {
 void RehaStimStimulator::stopAll() {
   stop_generation_.fetch_add(1, std::memory_order_acq_rel);
   stop_pending_.store(true, std::memory_order_release);
-  if (write_mutex_.try_lock_for(config_.stop_lock_timeout)) {
-    writePendingStop();
-    write_mutex_.unlock();
+  // try_lock polled for a bounded time (not timed_mutex::try_lock_for, whose clocklock
+  // thread sanitizers do not follow); apply() holds the mutex only while writing a packet
+  const auto deadline = Clock::now() + config_.stop_lock_timeout;
+  for (;;) {
+    if (write_mutex_.try_lock()) {
+      writePendingStop();
+      write_mutex_.unlock();
+      return;
+    }
+    if (Clock::now() >= deadline) return;  // the holder writes the pending stop itself
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
   }
-  // else the holder (apply() writing a packet) writes the pending stop before unlocking
 }
 
 std::string RehaStimStimulator::exchange(const sm::Bytes& packet, sm::CommandKind kind,

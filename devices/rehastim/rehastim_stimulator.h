@@ -17,8 +17,8 @@
 // negative values, or a frequency the channel list cannot run at, refuse the command.
 //
 // Threads: apply() (and clearFault()) from one thread at a time, the session's. stopAll()
-// from any thread, never waiting on apply(): it bumps a stop generation and takes the
-// port's write mutex with a short try_lock_for (apply holds it only while writing one
+// from any thread, never waiting on apply(): it bumps a stop generation and tries the
+// port's write mutex for a short stop_lock_timeout (apply holds it only while writing one
 // packet, never while waiting for an acknowledgement), then writes 0xC0 with a short
 // timeout and does not wait for its acknowledgement. If the mutex cannot be had in time
 // (a write stuck on CTS), the stop is left pending and the holder writes it before it lets
@@ -109,7 +109,7 @@ class RehaStimStimulator final : public StimulatorDevice {
 
   RehaStimConfig config_;
   SerialPort port_;
-  std::timed_mutex write_mutex_;
+  std::mutex write_mutex_;
   std::atomic<unsigned long> stop_generation_{0};
   std::atomic<bool> stop_pending_{false};
   mutable std::mutex fault_mutex_;
