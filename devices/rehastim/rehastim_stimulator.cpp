@@ -89,8 +89,15 @@ void RehaStimStimulator::clearFault() {
 
 bool RehaStimStimulator::fail(const std::string& why) {
   channel_list_.reset();  // whatever the device does now, start over with an init
-  const std::lock_guard lock(fault_mutex_);
-  if (fault_.empty()) fault_ = describe() + ": " + why;
+  {
+    const std::lock_guard lock(fault_mutex_);
+    if (fault_.empty()) fault_ = describe() + ": " + why;
+  }
+  // and stop it now, not only when the caller gets to it: a device that refused or did
+  // not answer may still be applying the previous update
+  const std::lock_guard lock(write_mutex_);
+  (void)port_.write(sm::encodeStop(), config_.stop_write_timeout);
+  writePendingStop();
   return false;
 }
 

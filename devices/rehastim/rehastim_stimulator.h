@@ -15,6 +15,8 @@
 // 500; below the device's 20 us -> no pulse), frequency to the Main_Time whose frequency
 // is the nearest not above it (sciencemode1::mainTimeForFrequency). Non-finite or
 // negative values, or a frequency the channel list cannot run at, refuse the command.
+// Any failure (refused command, error acknowledgement, timeout, port error) sends a stop
+// at once and keeps the fault until clearFault().
 //
 // Threads: apply() (and clearFault()) from one thread at a time, the session's. stopAll()
 // from any thread, never waiting on apply(): it bumps a stop generation and tries the

@@ -225,18 +225,22 @@ TEST(RehaStimSerial, ErrorAcknowledgementFailsApplyWithTheDevicesFault) {
   EXPECT_FALSE(stim->apply(twoChannels()));
   EXPECT_EQ(stim->deviceFault(), "RehaStim1 on " + fake.slavePath() +
                                      ": error acknowledgement of the update (byte 0x40)");
-  // the fault holds: nothing more is sent until it is cleared
-  ASSERT_TRUE(fake.waitFor(3, 1000ms));
+  // init, update, the refused update, then at once a stop; the fault holds: nothing more
+  // is sent until it is cleared
+  ASSERT_TRUE(fake.waitFor(4, 1000ms));
+  EXPECT_EQ(fake.received()[2].frame.kind, sm::CommandKind::update);
+  EXPECT_EQ(fake.received()[3].frame.bytes, sm::Bytes{0xC0});
   EXPECT_FALSE(stim->apply(twoChannels()));
   std::this_thread::sleep_for(20ms);
-  EXPECT_EQ(fake.count(), 3u);
+  EXPECT_EQ(fake.count(), 4u);
   // cleared: starts over with an init
   fake.answer(sm::CommandKind::update, Answer::ok);
   stim->clearFault();
   EXPECT_EQ(stim->deviceFault(), "");
   ASSERT_TRUE(stim->apply(twoChannels())) << stim->deviceFault();
-  ASSERT_TRUE(fake.waitFor(5, 1000ms));
-  EXPECT_EQ(fake.received()[3].frame.kind, sm::CommandKind::init);
+  ASSERT_TRUE(fake.waitFor(6, 1000ms));
+  EXPECT_EQ(fake.received()[4].frame.kind, sm::CommandKind::init);
+  EXPECT_EQ(fake.received()[5].frame.kind, sm::CommandKind::update);
   // an error to the init is the same
   fake.answer(sm::CommandKind::init, Answer::error);
   auto c = twoChannels();
@@ -258,6 +262,8 @@ TEST(RehaStimSerial, NoAcknowledgementTimesOutWithinTheConfiguredTime) {
   const double silent_ms = ms(Clock::now() - t0);
   EXPECT_EQ(stim->deviceFault(),
             "RehaStim1 on " + fake.slavePath() + ": no acknowledgement of the update within 30 ms");
+  ASSERT_TRUE(fake.waitFor(4, 1000ms));  // init, update, the unanswered update, a stop
+  EXPECT_EQ(fake.received()[3].frame.bytes, sm::Bytes{0xC0});
   // an answer later than the timeout is the same as none
   stim->clearFault();
   fake.answer(sm::CommandKind::update, Answer::late);
@@ -325,7 +331,7 @@ TEST(RehaStimSerial, StopAllSendsTheStopByteAtOnceFromAnyThread) {
   EXPECT_LT(pending_call_ms, 100.0);
 }
 
-TEST(RehaStimSerial, RefusedCommandsSendNothing) {
+TEST(RehaStimSerial, RefusedCommandsStopAndSendNoPulse) {
   FakeRehaStim fake;
   auto stim = RehaStimStimulator::open(configFor(fake)).value();
   auto c = twoChannels();
@@ -339,7 +345,9 @@ TEST(RehaStimSerial, RefusedCommandsSendNothing) {
   EXPECT_FALSE(stim->apply(c));
   EXPECT_NE(stim->deviceFault().find("frequency = 500.000000 Hz is outside"), std::string::npos);
   std::this_thread::sleep_for(20ms);
-  EXPECT_EQ(fake.count(), 0u);
+  const auto got = fake.received();
+  ASSERT_EQ(got.size(), 2u);  // one stop per refusal, nothing else
+  for (const auto& r : got) EXPECT_EQ(r.frame.bytes, sm::Bytes{0xC0});
 }
 
 TEST(RehaStimSerial, ClosingTheDriverWhileStimulatingStopsTheDevice) {
