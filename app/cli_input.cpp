@@ -14,7 +14,7 @@ QCommandLineOption setupOption() {
 }
 
 QCommandLineOption patternOption() {
-  return {"pattern", "Pattern file (fescycle.pattern/1).", "FILE",
+  return {"pattern", "Pattern file (fescycle.pattern/1 or /2).", "FILE",
           QString::fromStdString(defaultPatternPath())};
 }
 

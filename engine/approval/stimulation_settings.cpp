@@ -33,7 +33,6 @@ StimulationSettingsEdit clampSettings(const StimulationSettingsEdit& s,
   }
   out.pulse_width_us = clampValue(s.pulse_width_us, 0.0, b.max_pulse_width_us);
   out.frequency_Hz = clampValue(s.frequency_Hz, b.min_frequency_Hz, b.max_frequency_Hz);
-  for (double& r : out.ramp_deg) r = clampValue(r, 0.0, b.max_ramp_deg);
   return out;
 }
 
@@ -51,12 +50,6 @@ std::string checkSettings(const StimulationSettingsEdit& s, const StimulationBou
   if (!inside(s.frequency_Hz, b.min_frequency_Hz, b.max_frequency_Hz)) {
     return "frequency = " + number(s.frequency_Hz) + " Hz is outside [" +
            number(b.min_frequency_Hz) + ", " + number(b.max_frequency_Hz) + "] Hz";
-  }
-  for (std::size_t m = 0; m < s.ramp_deg.size(); ++m) {
-    if (!inside(s.ramp_deg[m], 0.0, b.max_ramp_deg)) {
-      return std::string("ramp of ") + toString(static_cast<MuscleGroup>(m)) + " = " +
-             number(s.ramp_deg[m]) + " deg is outside [0, " + number(b.max_ramp_deg) + "] deg";
-    }
   }
   return {};
 }
@@ -77,13 +70,28 @@ session::StimulationSettings toRunSettings(const StimulationSettingsEdit& s) {
   return run;
 }
 
+std::string describeSettings(const StimulationSettingsEdit& s) {
+  const auto text = number;
+  std::string currents;
+  const bool same = std::all_of(s.current_mA.begin(), s.current_mA.end(),
+                                [&](double c) { return c == s.current_mA[0]; });
+  if (same) {
+    currents = text(s.current_mA[0]);
+  } else {
+    for (std::size_t c = 0; c < s.current_mA.size(); ++c) {
+      if (c > 0) currents.push_back('/');
+      currents.append(text(s.current_mA[c]));
+    }
+  }
+  return currents + " mA, " + text(s.pulse_width_us) + " us, " + text(s.frequency_Hz) + " Hz";
+}
+
 std::string toJson(const StimulationSettingsEdit& s) {
   nlohmann::ordered_json j;
   j["format"] = kFormat;
   j["current_mA"] = s.current_mA;  // channels: right quadriceps, hamstrings, gluteus, left ...
   j["pulse_width_us"] = s.pulse_width_us;
   j["frequency_Hz"] = s.frequency_Hz;
-  j["ramp_deg"] = s.ramp_deg;
   return j.dump();
 }
 
@@ -96,7 +104,6 @@ Result<StimulationSettingsEdit> parseStimulationSettings(const std::string& json
     s.current_mA = j.at("current_mA").get<std::array<double, session::kStimulationChannels>>();
     s.pulse_width_us = j.at("pulse_width_us").get<double>();
     s.frequency_Hz = j.at("frequency_Hz").get<double>();
-    s.ramp_deg = j.at("ramp_deg").get<std::array<double, kMuscleGroupCount>>();
     return s;
   } catch (const std::exception& e) {
     return Error{where + ": " + e.what()};

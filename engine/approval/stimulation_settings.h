@@ -2,10 +2,11 @@
 // The stimulation a therapist sets for a pattern, and the safety bounds every edit stays
 // inside. Per channel (session::channelOf(leg, group)): the current of a full-intensity
 // pulse. Per stimulator: the pulse width and the frequency (a stimulation command carries
-// one of each, session::StimulationCommand; the RehaStim1 too). Per muscle group: a ramp
-// over the first and last degrees of the ON window (stored and exported with the pattern;
-// the engine's rides do not apply it yet). clampSettings() is the one way settings are
-// made: whatever the input (NaN, negative, huge), the result lies inside the bounds.
+// one of each, session::StimulationCommand; the RehaStim1 too). The ramp at a window's
+// edges belongs to the pattern (StimulationWindow::ramp_deg, format /2), so every ride
+// applies it. clampSettings() is the one way settings are made: whatever the input (NaN,
+// negative, huge), the result lies inside the bounds. A run whose sessions vary an
+// approved edit rides with the edit's settings (project/approved_base.h).
 #include <array>
 #include <string>
 
@@ -21,19 +22,17 @@ struct StimulationBounds {
   std::array<double, session::kStimulationChannels> max_current_mA{127, 127, 127, 127, 127, 127};
   double max_pulse_width_us = 500.0;
   double min_frequency_Hz = 10.0, max_frequency_Hz = 50.0;
-  double max_ramp_deg = 45.0;
 };
 
 struct StimulationSettingsEdit {
   std::array<double, session::kStimulationChannels> current_mA{100, 100, 100, 100, 100, 100};
   double pulse_width_us = 300.0;
   double frequency_Hz = 40.0;
-  std::array<double, kMuscleGroupCount> ramp_deg{0, 0, 0};
   bool operator==(const StimulationSettingsEdit&) const = default;
 };
 
 // Every field into its bound: currents in [0, max of the channel], pulse width in
-// [0, max], frequency in [min, max], ramps in [0, max_ramp_deg]; NaN becomes the lower end.
+// [0, max], frequency in [min, max]; NaN becomes the lower end.
 StimulationSettingsEdit clampSettings(const StimulationSettingsEdit& settings,
                                       const StimulationBounds& bounds);
 // Empty when every field is inside the bounds; else the first field outside, named.
@@ -43,7 +42,11 @@ std::string checkSettings(const StimulationSettingsEdit& settings, const Stimula
 StimulationSettingsEdit settingsFrom(const session::StimulationSettings& run);
 session::StimulationSettings toRunSettings(const StimulationSettingsEdit& settings);
 
+// "100/100/100/100/100/100 mA, 300 us, 40 Hz" (one value when all channels agree: "100 mA")
+std::string describeSettings(const StimulationSettingsEdit& settings);
+
 // "fescycle.stimulation/1" JSON (pattern_edits.stimulation_json and the exported pattern).
+// A "ramp_deg" of rows written before ramps moved into the pattern is read and ignored.
 std::string toJson(const StimulationSettingsEdit& settings);
 Result<StimulationSettingsEdit> parseStimulationSettings(const std::string& json,
                                                          const std::string& where);

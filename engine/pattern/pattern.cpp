@@ -1,4 +1,4 @@
-// "fescycle.pattern/1": crank-angle windows per muscle group, their evaluation for both
+// "fescycle.pattern/1" and "/2": crank-angle windows per muscle group, their evaluation for both
 // legs, and the file format (see FORMAT.md beside this file). Rejections are one message
 // naming source, JSON path, value and allowed range, as for setups.
 #include "pattern/pattern.h"
@@ -11,6 +11,7 @@
 #include <numbers>
 #include <set>
 #include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "core/file_io.h"
@@ -33,7 +34,9 @@ using json_input::parseStrict;
 using json_input::suggestion;
 using json_input::unknownFields;
 
-std::string musclePath(std::size_t index) { return "muscles[" + std::to_string(index) + "]"; }
+std::string musclePath(std::size_t index, const char* list = "muscles") {
+  return std::string(list) + "[" + std::to_string(index) + "]";
+}
 
 }  // namespace
 
@@ -71,35 +74,106 @@ bool insideWindow(double on_deg, double off_deg, double angle_deg) {
   return false;                                     // on == off: empty by definition
 }
 
-const StimulationWindow* Pattern::window(MuscleGroup group) const {
-  const auto found =
-      std::find_if(muscles.begin(), muscles.end(),
-                   [group](const StimulationWindow& w) { return w.muscle == group; });
-  return found == muscles.end() ? nullptr : &*found;
+const char* toString(Leg leg) { return leg == Leg::left ? "left" : "right"; }
+
+double windowIntensity(const StimulationWindow& w, double angle_deg) {
+  if (!insideWindow(w.on_deg, w.off_deg, angle_deg)) return 0.0;
+  if (!(w.ramp_deg > 0.0)) return w.intensity;  // square: bit-identical to before ramps
+  const double width = wrapDegrees(w.off_deg - w.on_deg);
+  const double from_on = wrapDegrees(wrapDegrees(angle_deg) - w.on_deg);
+  const double ramp = std::min(w.ramp_deg, 0.5 * width);
+  const double rise = std::min({1.0, from_on / ramp, (width - from_on) / ramp});
+  return w.intensity * std::max(0.0, rise);
 }
 
 namespace {
 
-double intensityAtDegrees(const Pattern& pattern, MuscleGroup group, double angle_deg) {
-  const StimulationWindow* w = pattern.window(group);
-  if (w == nullptr) return 0.0;
-  return insideWindow(w->on_deg, w->off_deg, angle_deg) ? w->intensity : 0.0;
+const StimulationWindow* findWindow(const std::vector<StimulationWindow>& list, MuscleGroup group) {
+  const auto found = std::find_if(
+      list.begin(), list.end(), [group](const StimulationWindow& w) { return w.muscle == group; });
+  return found == list.end() ? nullptr : &*found;
 }
 
 double toDegrees(double angle_rad) { return angle_rad * 180.0 / std::numbers::pi; }
 
 }  // namespace
 
+const StimulationWindow* Pattern::window(MuscleGroup group) const {
+  return findWindow(muscles, group);
+}
+
+const StimulationWindow* Pattern::window(Leg leg, MuscleGroup group) const {
+  return findWindow(windows(leg), group);
+}
+
+const std::vector<StimulationWindow>& Pattern::windows(Leg leg) const {
+  return leg == Leg::left && !linked() ? left_muscles : muscles;
+}
+
+bool Pattern::needsVersion2() const {
+  if (!linked()) return true;
+  return std::any_of(muscles.begin(), muscles.end(),
+                     [](const StimulationWindow& w) { return w.ramp_deg != 0.0; });
+}
+
 double Pattern::rightIntensity(MuscleGroup group, double crank_rad) const {
-  return intensityAtDegrees(*this, group, toDegrees(crank_rad));
+  const StimulationWindow* w = window(group);
+  return w == nullptr ? 0.0 : windowIntensity(*w, toDegrees(crank_rad));
 }
 
 double Pattern::leftIntensity(MuscleGroup group, double crank_rad) const {
   // +180° added in degrees, so that the left window edges are exactly on + 180, off + 180
-  return intensityAtDegrees(*this, group, wrapDegrees(toDegrees(crank_rad)) + 180.0);
+  const StimulationWindow* w = window(Leg::left, group);
+  return w == nullptr ? 0.0 : windowIntensity(*w, wrapDegrees(toDegrees(crank_rad)) + 180.0);
+}
+
+double Pattern::intensity(Leg leg, MuscleGroup group, double crank_rad) const {
+  return leg == Leg::left ? leftIntensity(group, crank_rad) : rightIntensity(group, crank_rad);
 }
 
 // ---- validation
+
+namespace {
+
+std::string validateWindows(const std::vector<StimulationWindow>& windows, const char* list) {
+  std::array<int, kMuscleGroupCount> first_index{-1, -1, -1};
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    const StimulationWindow& w = windows[i];
+    const std::string path = musclePath(i, list);
+    const int group = static_cast<int>(w.muscle);
+    if (group < 0 || group >= kMuscleGroupCount) {
+      return path + ".name is not a muscle group (" + std::to_string(group) + ")";
+    }
+    int& first = first_index[static_cast<std::size_t>(group)];
+    if (first >= 0) {
+      return path + ".name = \"" + toString(w.muscle) + "\" repeats " +
+             musclePath(static_cast<std::size_t>(first), list) +
+             "; a muscle may appear at most once";
+    }
+    first = static_cast<int>(i);
+    for (const auto& [key, value] : {std::pair{"on_deg", w.on_deg}, {"off_deg", w.off_deg}}) {
+      if (!(value >= 0.0 && value < 360.0)) {  // also rejects NaN
+        return path + "." + key + " = " + formatNumber(value) +
+               " is outside the allowed range [0, 360) deg";
+      }
+    }
+    if (!(w.intensity >= 0.0 && w.intensity <= 1.0)) {
+      return path + ".intensity = " + formatNumber(w.intensity) +
+             " is outside the allowed range [0, 1]";
+    }
+    if (!(w.ramp_deg >= 0.0 && w.ramp_deg <= kMaxRampDeg)) {
+      return path + ".ramp_deg = " + formatNumber(w.ramp_deg) +
+             " is outside the allowed range [0, " + formatNumber(kMaxRampDeg) + "] deg";
+    }
+    if (w.on_deg == w.off_deg) {
+      return path + " (" + toString(w.muscle) + "): on_deg = off_deg = " + formatNumber(w.on_deg) +
+             " deg is ambiguous (an empty or a full window); give the window a width";
+    }
+  }
+  return {};
+}
+
+}  // namespace
 
 std::string validatePattern(const Pattern& pattern, const std::string& source) {
   const auto fail = [&source](const std::string& message) { return source + ": " + message; };
@@ -109,41 +183,84 @@ std::string validatePattern(const Pattern& pattern, const std::string& source) {
         "muscles must list at least one muscle window (quadriceps, hamstrings, "
         "gluteus_maximus)");
   }
-  std::array<int, kMuscleGroupCount> first_index{-1, -1, -1};
-  for (std::size_t i = 0; i < pattern.muscles.size(); ++i) {
-    const StimulationWindow& w = pattern.muscles[i];
-    const std::string path = musclePath(i);
-    const int group = static_cast<int>(w.muscle);
-    if (group < 0 || group >= kMuscleGroupCount) {
-      return fail(path + ".name is not a muscle group (" + std::to_string(group) + ")");
-    }
-    int& first = first_index[static_cast<std::size_t>(group)];
-    if (first >= 0) {
-      return fail(path + ".name = \"" + toString(w.muscle) + "\" repeats " +
-                  musclePath(static_cast<std::size_t>(first)) +
-                  "; a muscle may appear at most once");
-    }
-    first = static_cast<int>(i);
-    for (const auto& [key, value] : {std::pair{"on_deg", w.on_deg}, {"off_deg", w.off_deg}}) {
-      if (!(value >= 0.0 && value < 360.0)) {  // also rejects NaN
-        return fail(path + "." + key + " = " + formatNumber(value) +
-                    " is outside the allowed range [0, 360) deg");
-      }
-    }
-    if (!(w.intensity >= 0.0 && w.intensity <= 1.0)) {
-      return fail(path + ".intensity = " + formatNumber(w.intensity) +
-                  " is outside the allowed range [0, 1]");
-    }
-    if (w.on_deg == w.off_deg) {
-      return fail(path + " (" + toString(w.muscle) +
-                  "): on_deg = off_deg = " + formatNumber(w.on_deg) +
-                  " deg is ambiguous (an empty or a full window); give the window a width");
-    }
+  if (std::string message = validateWindows(pattern.muscles, "muscles"); !message.empty()) {
+    return fail(message);
+  }
+  if (std::string message = validateWindows(pattern.left_muscles, "left_muscles");
+      !message.empty()) {
+    return fail(message);
   }
   return {};
 }
 
 // ---- parsing
+
+namespace {
+
+// One window list ("muscles" or "left_muscles"); `version2` allows ramp_deg. Empty string
+// and `out` filled, or the message.
+std::string parseWindows(const json& muscles, const char* list, bool version2,
+                         std::vector<StimulationWindow>& out) {
+  if (!muscles.is_array()) {
+    return std::string(list) + " must be an array, got " + describeJson(muscles);
+  }
+  std::vector<std::string> window_keys{"name", "on_deg", "off_deg", "intensity"};
+  if (version2) window_keys.push_back("ramp_deg");
+  const std::vector<std::string> group_names(kGroupNames.begin(), kGroupNames.end());
+  for (std::size_t i = 0; i < muscles.size(); ++i) {
+    const json& entry = muscles[i];
+    const std::string path = musclePath(i, list);
+    if (!entry.is_object()) return path + " must be an object, got " + describeJson(entry);
+    if (std::string message = unknownFields(entry, path + ".", window_keys); !message.empty()) {
+      if (!version2 && entry.contains("ramp_deg")) {
+        message += " (ramp_deg needs \"format\": \"" + std::string(kPatternFormatV2) + "\")";
+      }
+      return message;
+    }
+    StimulationWindow w;
+    if (!entry.contains("name")) {
+      return "missing required field \"" + path + ".name\" (" + joined(group_names) + ")";
+    }
+    if (!entry["name"].is_string()) {
+      return path + ".name must be a string, got " + describeJson(entry["name"]);
+    }
+    const std::string name = entry["name"].get<std::string>();
+    const std::optional<MuscleGroup> group = muscleGroupFromString(name);
+    if (!group) {
+      return path + ".name = \"" + name + "\" is not a stimulated muscle group; " +
+             suggestion(name, group_names, "") + "allowed: " + joined(group_names);
+    }
+    w.muscle = *group;
+    for (const auto& [key, target] : {std::pair{"on_deg", &w.on_deg}, {"off_deg", &w.off_deg}}) {
+      const std::string field = path + "." + key;
+      if (!entry.contains(key)) {
+        return "missing required field \"" + field +
+               "\" (crank angle in deg, allowed range [0, 360])";
+      }
+      if (!entry[key].is_number()) {
+        return field + " must be a number in [0, 360] deg, got " + describeJson(entry[key]);
+      }
+      const double value = entry[key].get<double>();
+      if (!(value >= 0.0 && value <= 360.0)) {
+        return field + " = " + formatNumber(value) + " is outside the allowed range [0, 360] deg";
+      }
+      *target = value == 360.0 ? 0.0 : value;  // 360° is top dead centre, as 0°
+    }
+    for (const auto& [key, target, range] : {std::tuple{"intensity", &w.intensity, "[0, 1]"},
+                                             std::tuple{"ramp_deg", &w.ramp_deg, "[0, 90] deg"}}) {
+      if (!entry.contains(key)) continue;
+      if (!entry[key].is_number()) {
+        return path + "." + key + " must be a number in " + range + ", got " +
+               describeJson(entry[key]);
+      }
+      *target = entry[key].get<double>();
+    }
+    out.push_back(w);
+  }
+  return {};
+}
+
+}  // namespace
 
 Result<Pattern> parsePattern(const std::string& json_text, const std::string& source) {
   const auto fail = [&source](const std::string& message) {
@@ -156,14 +273,21 @@ Result<Pattern> parsePattern(const std::string& json_text, const std::string& so
 
   if (!doc.contains("format")) {
     return fail(std::string("missing required field \"format\" (expected \"") + kPatternFormat +
-                "\")");
+                "\" or \"" + kPatternFormatV2 + "\")");
   }
-  if (!doc["format"].is_string() || doc["format"].get<std::string>() != kPatternFormat) {
+  const bool is_string = doc["format"].is_string();
+  const std::string format = is_string ? doc["format"].get<std::string>() : std::string();
+  if (format != kPatternFormat && format != kPatternFormatV2) {
     return fail("format = " + doc["format"].dump() + " is not supported; expected \"" +
-                kPatternFormat + "\"");
+                kPatternFormat + "\" or \"" + kPatternFormatV2 + "\"");
   }
-  if (std::string message = unknownFields(doc, "", {"format", "name", "description", "muscles"});
-      !message.empty()) {
+  const bool version2 = format == kPatternFormatV2;
+  std::vector<std::string> keys{"format", "name", "description", "muscles"};
+  if (version2) keys.push_back("left_muscles");
+  if (std::string message = unknownFields(doc, "", keys); !message.empty()) {
+    if (!version2 && doc.contains("left_muscles")) {
+      message += " (left_muscles needs \"format\": \"" + std::string(kPatternFormatV2) + "\")";
+    }
     return fail(message);
   }
 
@@ -182,55 +306,21 @@ Result<Pattern> parsePattern(const std::string& json_text, const std::string& so
   if (!doc.contains("muscles")) {
     return fail("missing required field \"muscles\" (an array of muscle windows)");
   }
-  const json& muscles = doc["muscles"];
-  if (!muscles.is_array()) return fail("muscles must be an array, got " + describeJson(muscles));
-  const std::vector<std::string> window_keys{"name", "on_deg", "off_deg", "intensity"};
-  const std::vector<std::string> group_names(kGroupNames.begin(), kGroupNames.end());
-  for (std::size_t i = 0; i < muscles.size(); ++i) {
-    const json& entry = muscles[i];
-    const std::string path = musclePath(i);
-    if (!entry.is_object()) return fail(path + " must be an object, got " + describeJson(entry));
-    if (std::string message = unknownFields(entry, path + ".", window_keys); !message.empty()) {
+  if (std::string message = parseWindows(doc["muscles"], "muscles", version2, pattern.muscles);
+      !message.empty()) {
+    return fail(message);
+  }
+  if (doc.contains("left_muscles")) {
+    if (doc["left_muscles"].is_array() && doc["left_muscles"].empty()) {
+      return fail(
+          "left_muscles is empty; leave it out for linked legs (left = right + 180 deg) or "
+          "list the left leg's windows");
+    }
+    if (std::string message =
+            parseWindows(doc["left_muscles"], "left_muscles", version2, pattern.left_muscles);
+        !message.empty()) {
       return fail(message);
     }
-    StimulationWindow w;
-    if (!entry.contains("name")) {
-      return fail("missing required field \"" + path + ".name\" (" + joined(group_names) + ")");
-    }
-    if (!entry["name"].is_string()) {
-      return fail(path + ".name must be a string, got " + describeJson(entry["name"]));
-    }
-    const std::string name = entry["name"].get<std::string>();
-    const std::optional<MuscleGroup> group = muscleGroupFromString(name);
-    if (!group) {
-      return fail(path + ".name = \"" + name + "\" is not a stimulated muscle group; " +
-                  suggestion(name, group_names, "") + "allowed: " + joined(group_names));
-    }
-    w.muscle = *group;
-    for (const auto& [key, target] : {std::pair{"on_deg", &w.on_deg}, {"off_deg", &w.off_deg}}) {
-      const std::string field = path + "." + key;
-      if (!entry.contains(key)) {
-        return fail("missing required field \"" + field +
-                    "\" (right-crank angle in deg, allowed range [0, 360])");
-      }
-      if (!entry[key].is_number()) {
-        return fail(field + " must be a number in [0, 360] deg, got " + describeJson(entry[key]));
-      }
-      const double value = entry[key].get<double>();
-      if (!(value >= 0.0 && value <= 360.0)) {
-        return fail(field + " = " + formatNumber(value) +
-                    " is outside the allowed range [0, 360] deg");
-      }
-      *target = value == 360.0 ? 0.0 : value;  // 360° is top dead centre, as 0°
-    }
-    if (entry.contains("intensity")) {
-      if (!entry["intensity"].is_number()) {
-        return fail(path + ".intensity must be a number in [0, 1], got " +
-                    describeJson(entry["intensity"]));
-      }
-      w.intensity = entry["intensity"].get<double>();
-    }
-    pattern.muscles.push_back(w);
   }
 
   if (std::string message = validatePattern(pattern, source); !message.empty()) {
@@ -247,21 +337,33 @@ Result<Pattern> loadPattern(const std::string& path) {
 
 // ---- writing
 
-std::string toJson(const Pattern& pattern) {
-  // ordered_json keeps this key order; nlohmann writes the shortest round-trip digits
-  nlohmann::ordered_json doc;
-  doc["format"] = kPatternFormat;
-  doc["name"] = pattern.name;
-  if (!pattern.description.empty()) doc["description"] = pattern.description;
-  doc["muscles"] = nlohmann::ordered_json::array();
-  for (const StimulationWindow& w : pattern.muscles) {
+namespace {
+
+nlohmann::ordered_json windowsJson(const std::vector<StimulationWindow>& windows, bool version2) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const StimulationWindow& w : windows) {
     nlohmann::ordered_json entry;
     entry["name"] = toString(w.muscle);
     entry["on_deg"] = w.on_deg;
     entry["off_deg"] = w.off_deg;
     entry["intensity"] = w.intensity;
-    doc["muscles"].push_back(entry);
+    if (version2 && w.ramp_deg != 0.0) entry["ramp_deg"] = w.ramp_deg;
+    list.push_back(entry);
   }
+  return list;
+}
+
+}  // namespace
+
+std::string toJson(const Pattern& pattern) {
+  // ordered_json keeps this key order; nlohmann writes the shortest round-trip digits
+  const bool version2 = pattern.needsVersion2();
+  nlohmann::ordered_json doc;
+  doc["format"] = version2 ? kPatternFormatV2 : kPatternFormat;
+  doc["name"] = pattern.name;
+  if (!pattern.description.empty()) doc["description"] = pattern.description;
+  doc["muscles"] = windowsJson(pattern.muscles, version2);
+  if (!pattern.linked()) doc["left_muscles"] = windowsJson(pattern.left_muscles, version2);
   return doc.dump(2) + "\n";
 }
 

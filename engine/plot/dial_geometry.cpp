@@ -124,12 +124,18 @@ std::optional<DialHit> hitDial(const DialFrame& frame, Point p, double hub_radiu
 std::vector<DialHandle> dialHandles(const DialFrame& frame, const Pattern& pattern) {
   std::vector<DialHandle> handles;
   for (const DialRing& r : frame.rings) {
-    const StimulationWindow* w = pattern.window(r.muscle);
-    if (w == nullptr || !drawableWindow(*w)) continue;
-    const double mid_radius = (r.right_inner + r.right_outer) / 2.0;
-    for (const DialEdge edge : {DialEdge::on, DialEdge::off}) {
-      const double a = wrapDegrees(edge == DialEdge::on ? w->on_deg : w->off_deg);
-      handles.push_back({r.muscle, edge, a, dialPoint(frame.centre, mid_radius, a)});
+    for (const Leg leg : {Leg::right, Leg::left}) {
+      // linked legs are edited on the right track alone (the left follows)
+      if (leg == Leg::left && (pattern.linked() || !(r.left_outer > r.left_inner))) continue;
+      const StimulationWindow* w = pattern.window(leg, r.muscle);
+      if (w == nullptr || !drawableWindow(*w)) continue;
+      const double mid_radius = leg == Leg::right ? (r.right_inner + r.right_outer) / 2.0
+                                                  : (r.left_inner + r.left_outer) / 2.0;
+      const double shown = leg == Leg::right ? 0.0 : 180.0;
+      for (const DialEdge edge : {DialEdge::on, DialEdge::off}) {
+        const double a = wrapDegrees((edge == DialEdge::on ? w->on_deg : w->off_deg) + shown);
+        handles.push_back({r.muscle, edge, a, dialPoint(frame.centre, mid_radius, a), leg});
+      }
     }
   }
   return handles;

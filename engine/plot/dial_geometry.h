@@ -80,16 +80,18 @@ struct DialHit {
 std::optional<DialHit> hitDial(const DialFrame& frame, Point p, double hub_radius = 0.0);
 
 // The ON / OFF handles of the right leg's arcs: one per window edge, centred on the
-// middle of the right track at the edge's angle.
+// middle of the right track at the edge's angle. A pattern with unlinked legs also has
+// handles on the left track (at the left edge + 180°, where the right crank is then).
 enum class DialEdge { on, off };
 struct DialHandle {
   MuscleGroup muscle = MuscleGroup::quadriceps;
   DialEdge edge = DialEdge::on;
-  double angle_deg = 0.0;  // wrapped to [0, 360)
+  double angle_deg = 0.0;  // where it is drawn, in right-crank angle, wrapped to [0, 360)
   Point position;
+  Leg leg = Leg::right;
 };
-// In ring order (outermost first), ON before OFF; windows that are not drawable or whose
-// muscle has no ring are left out.
+// In ring order (outermost first), right before left, ON before OFF; windows that are not
+// drawable or whose muscle has no ring (or no left track) are left out.
 std::vector<DialHandle> dialHandles(const DialFrame& frame, const Pattern& pattern);
 // The handle whose centre is nearest to `p` and at most `hit_radius` away; a tie goes to
 // the earlier handle.

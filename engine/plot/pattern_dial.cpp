@@ -94,7 +94,9 @@ DialLayout layoutDials(const std::vector<DialPattern>& patterns, const DialOptio
   std::array<bool, kMuscleGroupCount> band{};
   for (size_t k = 0; k < patterns.size(); ++k) {
     const DialPattern& p = patterns[k];
-    for (const StimulationWindow& w : p.pattern.muscles) {
+    std::vector<StimulationWindow> windows = p.pattern.muscles;
+    windows.insert(windows.end(), p.pattern.left_muscles.begin(), p.pattern.left_muscles.end());
+    for (const StimulationWindow& w : windows) {
       if (drawableWindow(w)) {
         shown[static_cast<size_t>(w.muscle)] = true;
       } else {
@@ -247,13 +249,17 @@ void drawDial(SvgDocument& doc, const DialPattern& p, const DialFrame& f, size_t
       drawBand(doc, f, r, p.policy_curve[m], id + "-policy");
     }
     const StimulationWindow* w = p.pattern.window(r.muscle);
-    if (w == nullptr || !drawableWindow(*w)) continue;
-    const double on = wrapDegrees(w->on_deg), off = wrapDegrees(w->off_deg);
-    doc.path(annularSector(f.centre, r.right_inner, r.right_outer, on, off),
-             {{"id", id + "-right"}, {"fill", muscleColour(r.muscle)}});
-    if (show_left && r.left_outer > r.left_inner) {
-      doc.path(annularSector(f.centre, r.left_inner, r.left_outer, wrapDegrees(on + 180.0),
-                             wrapDegrees(off + 180.0)),
+    if (w != nullptr && drawableWindow(*w)) {
+      const double on = wrapDegrees(w->on_deg), off = wrapDegrees(w->off_deg);
+      doc.path(annularSector(f.centre, r.right_inner, r.right_outer, on, off),
+               {{"id", id + "-right"}, {"fill", muscleColour(r.muscle)}});
+    }
+    const StimulationWindow* left = p.pattern.window(Leg::left, r.muscle);
+    if (show_left && r.left_outer > r.left_inner && left != nullptr && drawableWindow(*left)) {
+      // the left leg's window, in its own crank angle, drawn where the right crank is
+      doc.path(annularSector(f.centre, r.left_inner, r.left_outer,
+                             wrapDegrees(wrapDegrees(left->on_deg) + 180.0),
+                             wrapDegrees(wrapDegrees(left->off_deg) + 180.0)),
                {{"id", id + "-left"}, {"fill", muscleColour(r.muscle)}, {"fill-opacity", "0.4"}});
     }
   }
@@ -276,6 +282,13 @@ void drawDial(SvgDocument& doc, const DialPattern& p, const DialFrame& f, size_t
     } else {
       line += degrees(wrapDegrees(w->on_deg)) + " \u2192 " + degrees(wrapDegrees(w->off_deg));
       if (w->intensity < 1.0) line += ", intensity " + formatNumber(w->intensity, 2);
+      if (w->ramp_deg > 0.0) line += ", ramp " + degrees(w->ramp_deg);
+      const StimulationWindow* left = p.pattern.window(Leg::left, r.muscle);
+      if (!p.pattern.linked()) {
+        line += left == nullptr ? "; left not stimulated"
+                                : "; left " + degrees(wrapDegrees(left->on_deg)) + " \u2192 " +
+                                      degrees(wrapDegrees(left->off_deg));
+      }
     }
     doc.text({info_x + 18.0, y}, fitText(line, kCellWidth - 58.0, 13.0), info_style);
     y += kInfoRow;

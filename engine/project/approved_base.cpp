@@ -1,6 +1,7 @@
 #include "project/approved_base.h"
 
 #include "approval/approval.h"
+#include "approval/stimulation_settings.h"
 
 namespace fes::project {
 
@@ -27,17 +28,38 @@ Result<ApprovedBase> approvedBase(const RiderProject& project, const RunSettings
                    "the sessions vary the model-based pattern";
     return base;
   }
-  for (const StimulationWindow& w : a.pattern.record.pattern.muscles) {
-    if (static_cast<int>(w.muscle) >= settings.options.muscles) {
-      base.message = "the approved " + describe(a) + " is NOT used: it stimulates " +
-                     toString(w.muscle) + ", this run " + std::to_string(settings.options.muscles) +
-                     " muscle groups; the sessions vary the model-based pattern";
+  const Pattern& pattern = a.pattern.record.pattern;
+  for (const Leg leg : {Leg::right, Leg::left}) {
+    for (const StimulationWindow& w : pattern.windows(leg)) {
+      if (static_cast<int>(w.muscle) >= settings.options.muscles) {
+        base.message = "the approved " + describe(a) + " is NOT used: it stimulates " +
+                       toString(w.muscle) + ", this run " +
+                       std::to_string(settings.options.muscles) +
+                       " muscle groups; the sessions vary the model-based pattern";
+        return base;
+      }
+    }
+  }
+  // a therapist's edit carries its own stimulation; the sessions use it
+  auto edit = project.store().patternEdit(a.pattern.id);
+  if (!edit) return Error{edit.error()};
+  std::string stimulation_text;
+  if (edit.value()) {
+    auto parsed = approval::parseStimulationSettings(
+        edit.value()->stimulation_json,
+        project.path() + ": pattern_edits of pattern " + std::to_string(a.pattern.id));
+    if (!parsed) {
+      base.message = "the approved " + describe(a) + " is NOT used: " + parsed.error() +
+                     "; the sessions vary the model-based pattern";
       return base;
     }
+    base.stimulation = approval::toRunSettings(parsed.value());
+    stimulation_text =
+        ", with the therapist's stimulation (" + approval::describeSettings(parsed.value()) + ")";
   }
   base.pattern_id = a.pattern.id;
   base.approval_id = a.approval.id;
-  base.message = "the sessions vary the approved " + describe(a);
+  base.message = "the sessions vary the approved " + describe(a) + stimulation_text;
   return base;
 }
 
@@ -57,6 +79,12 @@ Result<std::string> runBaseText(const RiderProject& project, store::RowId run) {
       text += " (approved by " + a.record.therapist + " on " + a.record.approved_at +
               ", FNV-1a-64 " + a.record.checksum + ")";
     }
+  }
+  auto edit = project.store().patternEdit(pattern->id);
+  if (!edit) return Error{edit.error()};
+  if (edit.value()) {
+    text += ", with the therapist's stimulation (" +
+            approval::describeSettings(approval::settingsFrom(settings->options.stimulation)) + ")";
   }
   return text;
 }

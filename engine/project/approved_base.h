@@ -8,11 +8,15 @@
 
 #include "core/result.h"
 #include "project/rider_project.h"
+#include "session/rig_ports.h"
 
 namespace fes::project {
 
 struct ApprovedBase {
   std::optional<store::RowId> pattern_id, approval_id;  // empty: the model-based pattern
+  // a therapist's edit's stimulation (currents, pulse width, frequency): the run's
+  // sessions use it instead of the run's own; empty for other patterns
+  std::optional<session::StimulationSettings> stimulation;
   // one line for the user: "sessions vary the approved pattern 12 'X' (approved by A on
   // 2026-...; checksum 0123...)" or why the approved pattern is not used; empty when the
   // project has no approval
@@ -20,8 +24,9 @@ struct ApprovedBase {
 };
 
 // What a new run with these settings would vary. The approved pattern is not used (and
-// `message` says why) when its row no longer matches the approval's checksum or it
-// stimulates a muscle group the run does not (settings.options.muscles).
+// `message` says why) when its row no longer matches the approval's checksum, it
+// stimulates a muscle group the run does not (settings.options.muscles), or its edit's
+// stored stimulation no longer reads.
 [[nodiscard]] Result<ApprovedBase> approvedBase(const RiderProject& project,
                                                 const RunSettings& settings);
 

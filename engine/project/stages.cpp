@@ -46,6 +46,8 @@ Result<store::RowId> measureStage(RiderProject& project, const Setup& setup,
   RunSettings with_base = settings;
   with_base.base_pattern_id = base->pattern_id;
   with_base.base_approval_id = base->approval_id;
+  // an approved therapist's edit rides with the stimulation the therapist set for it
+  if (base->stimulation) with_base.options.stimulation = *base->stimulation;
   return project.startRun(setup, with_base);
 }
 

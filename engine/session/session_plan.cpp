@@ -22,23 +22,27 @@ std::string signedDegrees(double deg) {
   return text;
 }
 
+// work on the unwrapped interval [on, on + width] so wrap-around needs no cases
+void adjustWindow(StimulationWindow& w, const PatternAdjustment& adjustment) {
+  const double width = widthOf(w.on_deg, w.off_deg);
+  double on = w.on_deg - adjustment.extend_on_deg + adjustment.rotate_deg;
+  double new_width = width + adjustment.extend_on_deg + adjustment.extend_off_deg;
+  const double clamped = std::clamp(new_width, kMinWindowWidthDeg, kMaxWindowWidthDeg);
+  // keep the adjusted window's centre when its width had to be limited
+  on -= 0.5 * (clamped - new_width);
+  new_width = clamped;
+  w.on_deg = wrapDegrees(round1(wrapDegrees(on)));
+  w.off_deg = wrapDegrees(round1(wrapDegrees(on + new_width)));
+}
+
 }  // namespace
 
 Pattern adjustPattern(const Pattern& pattern, const PatternAdjustment& adjustment) {
   Pattern out = pattern;
   if (!adjustment.name.empty()) out.name = pattern.name + " (" + adjustment.name + ")";
-  for (StimulationWindow& w : out.muscles) {
-    // work on the unwrapped interval [on, on + width] so wrap-around needs no cases
-    const double width = widthOf(w.on_deg, w.off_deg);
-    double on = w.on_deg - adjustment.extend_on_deg + adjustment.rotate_deg;
-    double new_width = width + adjustment.extend_on_deg + adjustment.extend_off_deg;
-    const double clamped = std::clamp(new_width, kMinWindowWidthDeg, kMaxWindowWidthDeg);
-    // keep the adjusted window's centre when its width had to be limited
-    on -= 0.5 * (clamped - new_width);
-    new_width = clamped;
-    w.on_deg = wrapDegrees(round1(wrapDegrees(on)));
-    w.off_deg = wrapDegrees(round1(wrapDegrees(on + new_width)));
-  }
+  // both legs' windows alike (an unlinked left leg keeps its own windows, shifted the same)
+  for (StimulationWindow& w : out.muscles) adjustWindow(w, adjustment);
+  for (StimulationWindow& w : out.left_muscles) adjustWindow(w, adjustment);
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <numbers>
 #include <random>
 
 #include "../support/shipped_resources.h"
@@ -158,7 +159,7 @@ TEST(TherapistApproval, NoEditLeavesTheSafetyLimits) {
   limits.max_frequency_Hz = 45;
   const auto bounds = boundsOf(limits);
   std::uniform_real_distribution<double> wide(-2000.0, 2000.0);
-  std::uniform_int_distribution<int> pick(0, 9);
+  std::uniform_int_distribution<int> pick(0, 12);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   auto value = [&]() {
@@ -179,6 +180,7 @@ TEST(TherapistApproval, NoEditLeavesTheSafetyLimits) {
   approval::StimulationSettingsEdit s;
   for (int i = 0; i < 20000; ++i) {
     const auto muscle = static_cast<MuscleGroup>(pick(rng) % kMuscleGroupCount);
+    const Leg leg = pick(rng) % 2 == 0 ? Leg::right : Leg::left;
     switch (pick(rng)) {
       case 0:
         p = approval::setWindow(p, muscle, value(), value());
@@ -207,11 +209,28 @@ TEST(TherapistApproval, NoEditLeavesTheSafetyLimits) {
       case 8:
         s.frequency_Hz = value();
         break;
+      case 9:
+        p = approval::setRamp(p, leg, muscle, value());
+        break;
+      case 10:
+        p = approval::unlinkLegs(p);
+        break;
+      case 11:
+        p = approval::mirrorLeg(p, leg);
+        break;
       default:
-        s.ramp_deg[static_cast<std::size_t>(muscle)] = value();
+        p = approval::moveEdge(p, leg, muscle, plot::DialEdge::on, value());
         break;
     }
     ASSERT_EQ(validatePattern(p, "edit"), "") << "after edit " << i;
+    // what any ride sends: every intensity of both legs inside [0, 1]
+    for (int m = 0; m < kMuscleGroupCount; ++m) {
+      const double crank = wide(rng) / 100.0;
+      for (const Leg l : {Leg::right, Leg::left}) {
+        const double intensity = p.intensity(l, static_cast<MuscleGroup>(m), crank);
+        ASSERT_TRUE(intensity >= 0.0 && intensity <= 1.0) << "after edit " << i;
+      }
+    }
     const auto clamped = approval::clampSettings(s, bounds);
     ASSERT_EQ(approval::checkSettings(clamped, bounds), "") << "after edit " << i;
     const auto run = approval::toRunSettings(clamped);
@@ -247,6 +266,51 @@ TEST(TherapistApproval, DifferenceIsTheShortWayRound) {
 // The dose and distance definitions of session_history.h, by hand: two samples of 25 ms;
 // the first 50 % of right quadriceps at 100 mA, the second 100 % of left hamstrings at
 // 80 mA; 300 us at 40 Hz = one pulse per sample: 50 mA x 300 us + 80 mA x 300 us = 39 uC.
+// Unlinked legs, by hand: the left leg's window is its own (in left-crank angle), the
+// right leg's edits leave it alone, and mirroring links them again from either leg.
+TEST(TherapistApproval, UnlinkedLegsAreEditedAloneAndMirrored) {
+  const double deg = std::numbers::pi / 180.0;
+  Pattern linked{"p", {{MuscleGroup::quadriceps, 300, 60, 1.0}}, ""};
+  // linked: the left quadriceps is ON where the right crank is at 120..240
+  EXPECT_EQ(linked.leftIntensity(MuscleGroup::quadriceps, 130 * deg), 1.0);
+  EXPECT_EQ(linked.leftIntensity(MuscleGroup::quadriceps, 250 * deg), 0.0);
+  Pattern p = approval::unlinkLegs(linked);
+  ASSERT_FALSE(p.linked());
+  // unlinking alone changes no stimulation anywhere on the crank
+  for (int a = 0; a < 360; ++a) {
+    ASSERT_EQ(p.leftIntensity(MuscleGroup::quadriceps, a * deg),
+              linked.leftIntensity(MuscleGroup::quadriceps, a * deg))
+        << a;
+  }
+  // the left leg's ON 20 deg later: left ON at left-crank 320 = right crank 140
+  p = approval::rotateWindow(p, Leg::left, MuscleGroup::quadriceps, 20.0);
+  EXPECT_EQ(p.window(Leg::left, MuscleGroup::quadriceps)->on_deg, 320.0);
+  EXPECT_EQ(p.window(MuscleGroup::quadriceps)->on_deg, 300.0);  // right untouched
+  EXPECT_EQ(p.leftIntensity(MuscleGroup::quadriceps, 130 * deg), 0.0);
+  EXPECT_EQ(p.leftIntensity(MuscleGroup::quadriceps, 150 * deg), 1.0);
+  EXPECT_EQ(p.rightIntensity(MuscleGroup::quadriceps, 310 * deg), 1.0);
+  const auto lines = approval::differenceLines(linked, p);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], "right quadriceps: ON +0°, OFF +0°");
+  EXPECT_EQ(lines[1], "left quadriceps: ON +20°, OFF +20°");
+  // format /2 round-trips the left leg exactly
+  const std::string json = toJson(p);
+  EXPECT_NE(json.find("fescycle.pattern/2"), std::string::npos);
+  auto back = parsePattern(json, "t");
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back.value(), p);
+  // mirror the left leg to the right: both legs now have the left's window, linked
+  const Pattern from_left = approval::mirrorLeg(p, Leg::left);
+  EXPECT_TRUE(from_left.linked());
+  EXPECT_EQ(from_left.window(MuscleGroup::quadriceps)->on_deg, 320.0);
+  EXPECT_EQ(from_left.rightIntensity(MuscleGroup::quadriceps, 310 * deg), 0.0);
+  const Pattern from_right = approval::mirrorLeg(p, Leg::right);
+  EXPECT_EQ(from_right, linked);
+  EXPECT_EQ(toJson(from_right), toJson(linked));  // back to format /1, byte for byte
+  // a leg keeps at least one window
+  EXPECT_EQ(approval::removeWindow(p, Leg::left, MuscleGroup::quadriceps), p);
+}
+
 TEST(TherapistApproval, HistoryDefinitionsByHand) {
   session::Recording r;
   r.sample_period_s = 0.025;

@@ -1,5 +1,6 @@
 // Stimulation patterns: window edges and wrap-around, the left leg at +180°, the
-// "fescycle.pattern/1" file format and its rejections, exact round trips.
+// "fescycle.pattern/1" and "/2" file formats and their rejections, exact round trips,
+// the edge ramp and unlinked legs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -178,8 +179,8 @@ TEST(PatternFile, Rejections) {
   const std::string q = R"("name": "quadriceps")";
   const Case cases[] = {
       {R"({"name": "t", "muscles": []})", R"(missing required field "format")"},
-      {R"({"format": "fescycle.pattern/2", "name": "t", "muscles": []})",
-       R"(format = "fescycle.pattern/2" is not supported; expected "fescycle.pattern/1")"},
+      {R"({"format": "fescycle.pattern/3", "name": "t", "muscles": []})",
+       R"(format = "fescycle.pattern/3" is not supported; expected "fescycle.pattern/1" or "fescycle.pattern/2")"},
       {R"({"format": "fescycle.setup/1", "name": "t", "muscles": []})", "is not supported"},
       {patternJson(""), "muscles must list at least one muscle window"},
       {R"({"format": "fescycle.pattern/1", "name": "t"})", R"(missing required field "muscles")"},
@@ -265,6 +266,76 @@ TEST(PatternFile, MissingFileNamesThePath) {
   const auto result = fes::loadPattern("/nonexistent/p.json");
   ASSERT_FALSE(result.ok());
   EXPECT_EQ(result.error().rfind("/nonexistent/p.json: ", 0), 0u) << result.error();
+}
+
+}  // namespace
+
+namespace {
+
+// The ramp by hand: a window ON 100, OFF 200 (width 100) with a 20-degree ramp rises
+// linearly from 0 at 100 to full at 120 and falls from full at 180 to 0 at 200.
+TEST(PatternRamp, RisesAfterOnAndFallsBeforeOff) {
+  const fes::StimulationWindow w{MuscleGroup::hamstrings, 100.0, 200.0, 0.8, 20.0};
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(w, 100.0), 0.0);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(w, 105.0), 0.8 * 0.25);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(w, 110.0), 0.8 * 0.5);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(w, 120.0), 0.8);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(w, 150.0), 0.8);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(w, 190.0), 0.8 * 0.5);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(w, 200.0), 0.0);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(w, 99.0), 0.0);
+  // across 0: ON 350, OFF 30 (width 40), ramp 10: full from 0 to 20
+  const fes::StimulationWindow wrap{MuscleGroup::quadriceps, 350.0, 30.0, 1.0, 10.0};
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(wrap, 355.0), 0.5);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(wrap, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(wrap, 25.0), 0.5);
+  // a ramp longer than half the window is capped there: a triangle peaking mid-window
+  const fes::StimulationWindow narrow{MuscleGroup::quadriceps, 0.0, 40.0, 1.0, 90.0};
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(narrow, 20.0), 1.0);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(narrow, 10.0), 0.5);
+  EXPECT_DOUBLE_EQ(fes::windowIntensity(narrow, 30.0), 0.5);
+  // the legs: right at the crank angle, left half a turn later
+  const Pattern p{"r", {w}, "", {}};
+  EXPECT_DOUBLE_EQ(p.rightIntensity(MuscleGroup::hamstrings, 110 * kDeg), 0.8 * 0.5);
+  EXPECT_NEAR(p.leftIntensity(MuscleGroup::hamstrings, 290 * kDeg), 0.8 * 0.5, 1e-12);
+}
+
+TEST(PatternFile, Version2HoldsRampsAndUnlinkedLegs) {
+  // square linked windows stay format /1, so every learned pattern's file is unchanged
+  Pattern p{"p", {{MuscleGroup::quadriceps, 300, 60, 1.0}}, "", {}};
+  EXPECT_NE(fes::toJson(p).find("\"fescycle.pattern/1\""), std::string::npos);
+  EXPECT_EQ(fes::toJson(p).find("ramp_deg"), std::string::npos);
+  p.muscles[0].ramp_deg = 15.0;
+  p.left_muscles = {{MuscleGroup::quadriceps, 310, 70, 0.9, 5.0}};
+  const std::string text = fes::toJson(p);
+  EXPECT_NE(text.find("\"fescycle.pattern/2\""), std::string::npos);
+  const auto back = fes::parsePattern(text, "x");
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_EQ(back.value(), p);
+  EXPECT_EQ(fes::toJson(back.value()), text);
+  // /1 refuses the /2 fields, naming the format that allows them
+  EXPECT_NE(errorOf(patternJson(R"({"name": "quadriceps", "on_deg": 1, "off_deg": 9,
+                                    "ramp_deg": 3})"))
+                .find("needs \"format\": \"fescycle.pattern/2\""),
+            std::string::npos);
+  EXPECT_NE(errorOf(patternJson(R"({"name": "quadriceps", "on_deg": 1, "off_deg": 9})",
+                                R"("left_muscles": [], )"))
+                .find("needs \"format\": \"fescycle.pattern/2\""),
+            std::string::npos);
+  const auto v2 = [](const std::string& body) {
+    return R"({"format": "fescycle.pattern/2", "name": "t", )" + body + "}";
+  };
+  EXPECT_EQ(errorOf(v2(R"("muscles": [{"name": "quadriceps", "on_deg": 1, "off_deg": 9,
+                          "ramp_deg": 91}])")),
+            "patterns/t.json: muscles[0].ramp_deg = 91 is outside the allowed range [0, 90] deg");
+  EXPECT_EQ(errorOf(v2(R"("muscles": [{"name": "quadriceps", "on_deg": 1, "off_deg": 9}],
+                          "left_muscles": [{"name": "quadriceps", "on_deg": 400, "off_deg": 9}])")),
+            "patterns/t.json: left_muscles[0].on_deg = 400 is outside the allowed range [0, 360] "
+            "deg");
+  EXPECT_NE(errorOf(v2(R"("muscles": [{"name": "quadriceps", "on_deg": 1, "off_deg": 9}],
+                          "left_muscles": [])"))
+                .find("left_muscles is empty"),
+            std::string::npos);
 }
 
 }  // namespace
