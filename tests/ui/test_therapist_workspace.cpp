@@ -1,16 +1,17 @@
 // The therapist's workspace (ui/therapist/) on a project `fescycle --headless` produced
 // (reduced budget): compare three patterns with their difference readout; adjust one by a
-// simulated drag, by keys and in the numeric fields (legs stay linked: left = right +
-// 180°), undo, save it as a new pattern, ride it on the model, approve it; the database
-// then holds the edit with its parent and the approval with name, time and checksum.
-// Then a second `fescycle --headless` on that project (another process, writing) while
-// the workspace keeps re-reading it: both without errors, and the new run's sessions vary
-// the approved pattern, as its output and report.json say. Screenshots with
+// simulated drag, by keys and in the numeric fields, unlink the legs and mirror them
+// (left to right, right to left), a ramp at the edges, undo, save it as a new pattern, ride it on
+// the model, approve it; the database then holds the edit with its parent and the approval with
+// name, time and checksum. Then a second `fescycle --headless` on that project (another process,
+// writing) while the workspace keeps re-reading it: both without errors, and the new run's sessions
+// vary the approved pattern, as its output and report.json say. Screenshots with
 // FES_UI_SCREENSHOTS=DIR (light, dark, 150 % font).
 #include <sqlite3.h>
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFile>
@@ -188,10 +189,46 @@ class TestTherapistWorkspace : public QObject {
     // currents are bounded by the safety limits: 500 mA typed is 127 mA
     a->currentField(0)->setValue(500.0);
     QCOMPARE(a->stimulation().current_mA[0], 127.0);
-    // legs are linked: the left leg is the right + 180° on the dial
-    const auto* w = a->pattern().window(m);
-    QCOMPARE(w->on_deg, a->pattern().window(m)->on_deg);
     QVERIFY(fes::approval::checkSettings(a->stimulation(), a->bounds()).empty());
+    // legs: linked, the dial has right-leg handles only and the left leg follows
+    QVERIFY(a->pattern().linked());
+    QVERIFY(a->linkedField()->isChecked());
+    QVERIFY(!a->mirrorLeftToRightButton()->isEnabled());
+    QVERIFY(!dial->handlePosition({m, DialEdge::on, fes::Leg::left}));
+    const fes::Pattern linked = a->pattern();
+    // unlink: nothing changes in the stimulation, the left track gets its own handles
+    a->linkedField()->click();
+    QVERIFY(!a->pattern().linked());
+    QVERIFY(dial->handlePosition({m, DialEdge::on, fes::Leg::left}).has_value());
+    // the left ON 5° later by keys on the left handle; the right leg stays
+    dial->setFocus();
+    dial->selectHandle(PatternDialWidget::Handle{m, DialEdge::on, fes::Leg::left});
+    for (int k = 0; k < 5; ++k) QTest::keyClick(dial, Qt::Key_Right);
+    QCOMPARE(fes::approval::signedShiftDeg(linked.window(m)->on_deg,
+                                           a->pattern().window(fes::Leg::left, m)->on_deg),
+             5.0);
+    QCOMPARE(a->pattern().window(m)->on_deg, linked.window(m)->on_deg);
+    // mirror the right leg to the left: linked again, as before
+    a->mirrorRightToLeftButton()->click();
+    QCOMPARE(a->pattern(), linked);
+    // mirror the left leg to the right after giving it its own window in the fields
+    a->linkedField()->click();
+    a->legField()->setCurrentIndex(1);
+    QCOMPARE(a->fieldLeg(), fes::Leg::left);
+    a->offField(m)->setValue(fes::wrapDegrees(std::round(linked.window(m)->off_deg) - 8.0));
+    const fes::StimulationWindow left = *a->pattern().window(fes::Leg::left, m);
+    QCOMPARE(left.off_deg, fes::wrapDegrees(std::round(linked.window(m)->off_deg) - 8.0));
+    QCOMPARE(a->pattern().window(m)->off_deg, linked.window(m)->off_deg);  // right stays
+    a->mirrorLeftToRightButton()->click();
+    QVERIFY(a->pattern().linked());
+    QCOMPARE(a->pattern().window(m)->off_deg, left.off_deg);
+    a->undo();  // back to the unlinked legs: the edit is saved with the left leg's own window
+    QVERIFY(!a->pattern().linked());
+    QCOMPARE(*a->pattern().window(fes::Leg::left, m), left);
+    // a 10° edge ramp on the right leg, which the rides apply
+    a->legField()->setCurrentIndex(0);
+    a->rampField(m)->setValue(10.0);
+    QCOMPARE(a->pattern().window(m)->ramp_deg, 10.0);
   }
 
   void savesRidesAndApproves() {
@@ -214,6 +251,13 @@ class TestTherapistWorkspace : public QObject {
             db_,
             QStringLiteral("SELECT therapist FROM pattern_edits WHERE pattern_id = %1").arg(*id)),
         QStringLiteral("Dr. Ada Lovelace"));
+    // the stored edit is format /2: the left leg's own windows and the ramp
+    const QString stored =
+        scalar(db_, QStringLiteral("SELECT pattern_json FROM patterns WHERE id = %1").arg(*id));
+    QVERIFY2(stored.contains(QStringLiteral("fescycle.pattern/2")) &&
+                 stored.contains(QStringLiteral("left_muscles")) &&
+                 stored.contains(QStringLiteral("ramp_deg")),
+             qPrintable(stored));
     // ride it on the model (5 s here; 30 s from the button)
     QElapsedTimer t;
     t.start();

@@ -2,10 +2,14 @@
 // shows the engine's own message (validateSetup), marks the failing crank angle and blocks
 // Next, a correct one enables it; the Rig page's spin boxes cannot exceed the safety
 // limits; the work pages' Next stays disabled until their stage is done.
+#include <QAction>
+#include <QDir>
 #include <QDoubleSpinBox>
+#include <QTableWidget>
 #include <QtTest>
 
 #include "safety/safety_limits.h"
+#include "therapist/therapist_window.h"
 #include "widgets/rig_view.h"
 #include "wizard/measure_page.h"
 #include "wizard/rig_page.h"
@@ -26,6 +30,7 @@ class TestWizardValidation : public QObject {
   void measureOutOfRangeShowsTheField();
   void rigLimitsCannotBeExceeded();
   void workPagesWaitForTheirStage();
+  void menuOpensTheTherapistWorkspaceOnThisRider();
 
  private:
   QTemporaryDir dir_;
@@ -119,6 +124,29 @@ void TestWizardValidation::workPagesWaitForTheirStage() {
   QVERIFY(waitIdle(*w_));
   QVERIFY(next(*w_, kTrainPage));
   QVERIFY(!nextButton(*w_)->isEnabled());  // nothing learned yet
+}
+
+void TestWizardValidation::menuOpensTheTherapistWorkspaceOnThisRider() {
+  typeText(*w_, "Sam");
+  QVERIFY(next(*w_, kMeasurePage));  // the Welcome page created Sam's project
+  QVERIFY(w_->state().hasProject());
+  // Menu > Open the therapist's workspace (Ctrl+Shift+T)
+  QCOMPARE(w_->therapistAction()->shortcut(), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_T));
+  w_->therapistAction()->trigger();
+  fes::ui::TherapistWindow* t = nullptr;
+  for (QWidget* top : QApplication::topLevelWidgets()) {
+    if (auto* found = qobject_cast<fes::ui::TherapistWindow*>(top)) t = found;
+  }
+  QVERIFY(t != nullptr);
+  QVERIFY(t->isVisible());
+  QVERIFY(t->snapshot().has_value());  // Sam's project is open in the workspace
+  QCOMPARE(QString::fromStdString(t->snapshot()->summary.rider_name), QStringLiteral("Sam"));
+  // every rider of the projects folder is listed (earlier cases made theirs here too)
+  QCOMPARE(t->riderList()->rowCount(),
+           static_cast<int>(QDir(dir_.path()).entryList({"*.fescycle"}, QDir::Files).size()));
+  QVERIFY(t->riderList()->rowCount() >= 1);
+  QCOMPARE(w_->openTherapistWorkspace(), t);
+  t->close();
 }
 
 QTEST_MAIN(TestWizardValidation)

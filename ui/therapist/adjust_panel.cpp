@@ -1,6 +1,7 @@
 #include "therapist/adjust_panel.h"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDateTime>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -72,13 +73,44 @@ AdjustPanel::AdjustPanel(QWidget* parent) : QWidget(parent) {
   right->addLayout(name_row);
 
   auto* windows =
-      new QGroupBox(tr("Stimulation windows (right leg; degrees of crank angle)"), controls);
+      new QGroupBox(tr("Stimulation windows (degrees of the leg's crank angle)"), controls);
   auto* grid = new QGridLayout(windows);
-  grid->addWidget(new QLabel(tr("Muscle"), windows), 0, 0);
-  grid->addWidget(new QLabel(tr("ON"), windows), 0, 1);
-  grid->addWidget(new QLabel(tr("OFF"), windows), 0, 2);
-  grid->addWidget(new QLabel(tr("Intensity"), windows), 0, 3);
-  grid->addWidget(new QLabel(tr("Edge ramp"), windows), 0, 4);
+  auto* legs = new QHBoxLayout;
+  linked_ = new QCheckBox(tr("&Legs linked (left = right + 180°)"), windows);
+  linked_->setChecked(true);
+  linked_->setMinimumHeight(44);
+  linked_->setToolTip(
+      tr("Linked: every change applies to both legs, the left leg half a crank turn after the "
+         "right. Untick to give the left leg its own windows; tick again to link both legs to "
+         "the leg shown in the fields."));
+  leg_ = new QComboBox(windows);
+  leg_->addItem(tr("Fields: right leg"));
+  leg_->addItem(tr("Fields: left leg"));
+  leg_->setAccessibleName(tr("Leg shown in the window fields"));
+  leg_->setMinimumHeight(44);
+  legs->addWidget(linked_);
+  legs->addWidget(leg_);
+  grid->addLayout(legs, 0, 0, 1, 5);
+  auto* mirrors = new QHBoxLayout;
+  mirror_left_ = new QPushButton(tr("Mirror left leg → right"), windows);
+  mirror_right_ = new QPushButton(tr("Mirror right leg → left"), windows);
+  mirror_left_->setToolTip(
+      tr("The right leg gets the left leg's windows, half a turn earlier; "
+         "the legs are then linked"));
+  mirror_right_->setToolTip(
+      tr("The left leg gets the right leg's windows, half a turn later; "
+         "the legs are then linked"));
+  for (QPushButton* b : {mirror_left_, mirror_right_}) {
+    b->setMinimumHeight(44);
+    mirrors->addWidget(b);
+  }
+  grid->addLayout(mirrors, 1, 0, 1, 5);
+  constexpr int kHeaderRow = 2;
+  grid->addWidget(new QLabel(tr("Muscle"), windows), kHeaderRow, 0);
+  grid->addWidget(new QLabel(tr("ON"), windows), kHeaderRow, 1);
+  grid->addWidget(new QLabel(tr("OFF"), windows), kHeaderRow, 2);
+  grid->addWidget(new QLabel(tr("Intensity"), windows), kHeaderRow, 3);
+  grid->addWidget(new QLabel(tr("Edge ramp"), windows), kHeaderRow, 4);
   for (int m = 0; m < kMuscleGroupCount; ++m) {
     const auto group = static_cast<MuscleGroup>(m);
     const QString muscle = muscleDisplayName(group);
@@ -91,29 +123,30 @@ AdjustPanel::AdjustPanel(QWidget* parent) : QWidget(parent) {
     off_[m]->setWrapping(true);
     intensity_[m] = spin(windows, approval::kMinIntensity * 100, 100, 5, 0, tr(" %"),
                          tr("%1 intensity").arg(muscle));
-    ramp_[m] = spin(windows, 0, 45, 1, 0, tr("°"), tr("%1 ramp at the window edges").arg(muscle));
+    ramp_[m] =
+        spin(windows, 0, kMaxRampDeg, 1, 0, tr("°"), tr("%1 ramp at the window edges").arg(muscle));
     ramp_[m]->setToolTip(
-        tr("Stimulation rises over the first and falls over the last degrees of "
-           "the window (stored with the pattern and exported; not yet applied "
-           "by the simulated rides)."));
-    grid->addWidget(stimulated_[m], m + 1, 0);
-    grid->addWidget(on_[m], m + 1, 1);
-    grid->addWidget(off_[m], m + 1, 2);
-    grid->addWidget(intensity_[m], m + 1, 3);
-    grid->addWidget(ramp_[m], m + 1, 4);
+        tr("Stimulation rises from zero over these degrees after ON and falls to zero over "
+           "the same before OFF (at most half the window). Every ride applies it."));
+    const int row = kHeaderRow + 1 + m;
+    grid->addWidget(stimulated_[m], row, 0);
+    grid->addWidget(on_[m], row, 1);
+    grid->addWidget(off_[m], row, 2);
+    grid->addWidget(intensity_[m], row, 3);
+    grid->addWidget(ramp_[m], row, 4);
     for (QDoubleSpinBox* s : {on_[m], off_[m], intensity_[m], ramp_[m]}) {
       connect(s, &QDoubleSpinBox::valueChanged, this, [this] { fromFields(); });
     }
     connect(stimulated_[m], &QCheckBox::toggled, this, [this] { fromFields(); });
   }
-  linked_ = new QCheckBox(tr("Left leg = right leg + 180° (linked)"), windows);
-  linked_->setChecked(true);
-  linked_->setEnabled(false);
-  linked_->setMinimumHeight(44);
-  linked_->setToolTip(
-      tr("The pattern format stores the right leg; the left leg always follows "
-         "it at +180°. Unlinked legs need a per-leg pattern format."));
-  grid->addWidget(linked_, kMuscleGroupCount + 1, 0, 1, 5);
+  connect(linked_, &QCheckBox::toggled, this, [this](bool linked) {
+    if (!updating_) setLinked(linked);
+  });
+  connect(leg_, &QComboBox::currentIndexChanged, this, [this] {
+    if (!updating_) refreshFields();
+  });
+  connect(mirror_left_, &QPushButton::clicked, this, [this] { mirror(Leg::left); });
+  connect(mirror_right_, &QPushButton::clicked, this, [this] { mirror(Leg::right); });
   right->addWidget(windows);
 
   auto* stim = new QGroupBox(tr("Stimulation (bounded by the safety limits)"), controls);
@@ -195,6 +228,23 @@ QDoubleSpinBox* AdjustPanel::intensityField(MuscleGroup m) const {
 QCheckBox* AdjustPanel::stimulatedField(MuscleGroup m) const {
   return stimulated_[static_cast<int>(m)];
 }
+QDoubleSpinBox* AdjustPanel::rampField(MuscleGroup m) const { return ramp_[static_cast<int>(m)]; }
+Leg AdjustPanel::fieldLeg() const {
+  return !pattern_.linked() && leg_->currentIndex() == 1 ? Leg::left : Leg::right;
+}
+
+void AdjustPanel::setLinked(bool linked) {
+  if (!parent_ || linked == pattern_.linked()) return;
+  apply(
+      {linked ? approval::mirrorLeg(pattern_, fieldLeg()) : approval::unlinkLegs(pattern_), stim_},
+      false);
+}
+
+void AdjustPanel::mirror(Leg from) {
+  if (!parent_) return;
+  apply({approval::mirrorLeg(pattern_, from), stim_}, false);
+}
+
 QDoubleSpinBox* AdjustPanel::currentField(int channel) const {
   return current_[static_cast<std::size_t>(channel)];
 }
@@ -207,7 +257,6 @@ void AdjustPanel::setBounds(const approval::StimulationBounds& bounds) {
   }
   pulse_width_->setRange(0, bounds.max_pulse_width_us);
   frequency_->setRange(bounds.min_frequency_Hz, bounds.max_frequency_Hz);
-  for (QDoubleSpinBox* r : ramp_) r->setRange(0, bounds.max_ramp_deg);
   updating_ = false;
   limits_label_->setText(
       tr("Safety limits: current up to %1 mA per channel, pulse width up to "
@@ -285,26 +334,31 @@ void AdjustPanel::markSaved() {
 
 void AdjustPanel::fromFields() {
   if (updating_ || !parent_) return;
+  const Leg leg = fieldLeg();
   Pattern p = pattern_;
   for (int m = 0; m < kMuscleGroupCount; ++m) {
     const auto group = static_cast<MuscleGroup>(m);
     if (!stimulated_[m]->isChecked()) {
-      p = approval::removeWindow(p, group);
+      p = approval::removeWindow(p, leg, group);
       continue;
     }
     // the fields show whole degrees: a field still showing the rounded angle keeps the
     // pattern's own (an intensity change must not round the windows)
     double on = on_[m]->value(), off = off_[m]->value();
-    if (const StimulationWindow* w = p.window(group)) {
+    if (const StimulationWindow* w = p.window(leg, group)) {
       if (std::abs(on - std::round(w->on_deg)) < 0.5) on = w->on_deg;
       if (std::abs(off - std::round(w->off_deg)) < 0.5) off = w->off_deg;
       if (on != w->on_deg || off != w->off_deg) {
-        p = approval::setWindow(p, group, on, off, dial_->windowLimits());
+        p = approval::setWindow(p, leg, group, on, off, dial_->windowLimits());
       }
     } else {
-      p = approval::setWindow(p, group, on, off, dial_->windowLimits());
+      p = approval::setWindow(p, leg, group, on, off, dial_->windowLimits());
     }
-    p = approval::setIntensity(p, group, intensity_[m]->value() / 100.0);
+    p = approval::setIntensity(p, leg, group, intensity_[m]->value() / 100.0);
+    if (const StimulationWindow* w = p.window(leg, group);
+        w != nullptr && std::abs(ramp_[m]->value() - std::round(w->ramp_deg)) >= 0.5) {
+      p = approval::setRamp(p, leg, group, ramp_[m]->value());
+    }
   }
   approval::StimulationSettingsEdit s = stim_;
   for (int c = 0; c < session::kStimulationChannels; ++c) {
@@ -312,26 +366,31 @@ void AdjustPanel::fromFields() {
   }
   s.pulse_width_us = pulse_width_->value();
   s.frequency_Hz = frequency_->value();
-  for (int m = 0; m < kMuscleGroupCount; ++m)
-    s.ramp_deg[static_cast<std::size_t>(m)] = ramp_[m]->value();
   apply({p, s}, false);
 }
 
 void AdjustPanel::refreshFields() {
   updating_ = true;
+  const Leg leg = fieldLeg();
+  linked_->setChecked(pattern_.linked());
+  leg_->setEnabled(!pattern_.linked());
+  if (pattern_.linked()) leg_->setCurrentIndex(0);
+  mirror_left_->setEnabled(parent_.has_value() && !pattern_.linked());
+  mirror_right_->setEnabled(parent_.has_value() && !pattern_.linked());
+  const std::size_t leg_windows = pattern_.windows(leg).size();
   for (int m = 0; m < kMuscleGroupCount; ++m) {
-    const StimulationWindow* w = pattern_.window(static_cast<MuscleGroup>(m));
+    const StimulationWindow* w = pattern_.window(leg, static_cast<MuscleGroup>(m));
     stimulated_[m]->setChecked(w != nullptr);
-    // the last stimulated muscle cannot be switched off (a pattern stimulates something)
-    stimulated_[m]->setEnabled(w == nullptr || pattern_.muscles.size() > 1);
+    // the last stimulated muscle of a leg cannot be switched off (a leg stimulates something)
+    stimulated_[m]->setEnabled(w == nullptr || leg_windows > 1);
     for (QDoubleSpinBox* s : {on_[m], off_[m], intensity_[m], ramp_[m]})
       s->setEnabled(w != nullptr);
     if (w != nullptr) {
       on_[m]->setValue(w->on_deg);
       off_[m]->setValue(w->off_deg);
       intensity_[m]->setValue(w->intensity * 100.0);
+      ramp_[m]->setValue(w->ramp_deg);
     }
-    ramp_[m]->setValue(stim_.ramp_deg[static_cast<std::size_t>(m)]);
   }
   for (int c = 0; c < session::kStimulationChannels; ++c) {
     current_[c]->setValue(stim_.current_mA[static_cast<std::size_t>(c)]);
@@ -351,7 +410,10 @@ void AdjustPanel::updateParentDifference() {
   QStringList parts;
   if (parent_) {
     for (const auto& d : approval::difference(parent_->stored.record.pattern, pattern_)) {
-      const QString muscle = muscleDisplayName(d.muscle);
+      QString muscle = muscleDisplayName(d.muscle);
+      if (d.per_leg) {
+        muscle = d.leg == Leg::left ? tr("left %1").arg(muscle) : tr("right %1").arg(muscle);
+      }
       if (!d.in_other) {
         parts << tr("%1 switched off").arg(muscle);
       } else if (!d.in_base) {
@@ -363,6 +425,9 @@ void AdjustPanel::updateParentDifference() {
         if (std::abs(d.intensity_change) > 1e-9) {
           text += tr(", intensity %1 %").arg(QString::asprintf("%+.0f", d.intensity_change * 100));
         }
+        if (d.ramp_change_deg != 0.0) {
+          text += tr(", ramp %1°").arg(QString::asprintf("%+.0f", d.ramp_change_deg));
+        }
         parts << text;
       }
     }
@@ -371,7 +436,11 @@ void AdjustPanel::updateParentDifference() {
   if (parent_) {
     for (const auto& d : approval::difference(parent_->stored.record.pattern, pattern_)) {
       changed = changed || !d.in_base || !d.in_other || d.on_shift_deg != 0.0 ||
-                d.off_shift_deg != 0.0 || d.intensity_change != 0.0;
+                d.off_shift_deg != 0.0 || d.intensity_change != 0.0 || d.ramp_change_deg != 0.0;
+    }
+    if (parent_->stored.record.pattern.linked() != pattern_.linked()) {
+      changed = true;
+      parts << (pattern_.linked() ? tr("legs linked") : tr("legs unlinked"));
     }
   }
   if (!parent_) {

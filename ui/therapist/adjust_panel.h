@@ -3,9 +3,11 @@
 // handles, or Tab / arrows), numeric ON / OFF / intensity / edge-ramp fields per muscle,
 // and the stimulation (current per channel, pulse width, frequency) in spin boxes bounded
 // by the safety limits. Every change is one undo step until the edit is saved; saving
-// makes a NEW pattern (origin therapist, the parent kept). Legs: a pattern stores the
-// right leg and the left leg is always the right + 180° (the format links them); the
-// dial shows both.
+// makes a NEW pattern (origin therapist, the parent kept). Legs: linked (left = right +
+// 180°) an edit changes both; "Unlink legs" gives the left leg its own windows (edited on
+// the dial's inner track, or in the fields after choosing the left leg), and the mirror
+// buttons link them again from one leg. The edge ramp is the pattern's (every ride
+// applies it).
 #include <QWidget>
 #include <array>
 #include <optional>
@@ -16,6 +18,7 @@
 #include "pattern/pattern.h"
 
 class QCheckBox;
+class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
@@ -60,6 +63,14 @@ class AdjustPanel : public QWidget {
   [[nodiscard]] QDoubleSpinBox* pulseWidthField() const { return pulse_width_; }
   [[nodiscard]] QDoubleSpinBox* frequencyField() const { return frequency_; }
   [[nodiscard]] QCheckBox* stimulatedField(MuscleGroup m) const;
+  [[nodiscard]] QDoubleSpinBox* rampField(MuscleGroup m) const;
+  // checked = linked legs; unchecking unlinks, checking links from the fields' leg
+  [[nodiscard]] QCheckBox* linkedField() const { return linked_; }
+  // the leg the window fields show and edit (enabled while the legs are unlinked)
+  [[nodiscard]] QComboBox* legField() const { return leg_; }
+  [[nodiscard]] QPushButton* mirrorLeftToRightButton() const { return mirror_left_; }
+  [[nodiscard]] QPushButton* mirrorRightToLeftButton() const { return mirror_right_; }
+  [[nodiscard]] Leg fieldLeg() const;
   [[nodiscard]] QPushButton* saveButton() const { return save_; }
   [[nodiscard]] QPushButton* rideButton() const { return ride_; }
   [[nodiscard]] QPushButton* riderRideButton() const { return ride_rider_; }
@@ -79,6 +90,8 @@ class AdjustPanel : public QWidget {
   void apply(const State& next, bool from_dial);
   void pushUndo();
   void fromFields();
+  void setLinked(bool linked);
+  void mirror(Leg from);
   void refreshFields();
   void refreshDial();
   void updateParentDifference();
@@ -100,6 +113,9 @@ class AdjustPanel : public QWidget {
   QDoubleSpinBox* pulse_width_ = nullptr;
   QDoubleSpinBox* frequency_ = nullptr;
   QCheckBox* linked_ = nullptr;
+  QComboBox* leg_ = nullptr;
+  QPushButton* mirror_left_ = nullptr;
+  QPushButton* mirror_right_ = nullptr;
   QPushButton* undo_button_ = nullptr;
   QPushButton* save_ = nullptr;
   QPushButton* ride_ = nullptr;

@@ -122,7 +122,9 @@ void PatternDialWidget::selectHandle(std::optional<Handle> handle) {
 
 std::optional<QPointF> PatternDialWidget::handlePosition(const Handle& handle) const {
   for (const plot::DialHandle& h : handles()) {
-    if (h.muscle == handle.muscle && h.edge == handle.edge) return toQ(h.position);
+    if (h.muscle == handle.muscle && h.edge == handle.edge && h.leg == handle.leg) {
+      return toQ(h.position);
+    }
   }
   return std::nullopt;
 }
@@ -151,8 +153,11 @@ QString PatternDialWidget::toolTipTextAt(QPointF pos) const {
     const auto hs = handles();
     if (const auto i = plot::hitHandle(hs, fromQ(pos), kHandleHitRadius)) {
       const plot::DialHandle& h = hs[*i];
+      const QString muscle =
+          h.leg == Leg::left ? tr("%1 (left leg, right crank at)").arg(muscleDisplayName(h.muscle))
+                             : muscleDisplayName(h.muscle);
       return (h.edge == DialEdge::on ? tr("%1: ON at %2") : tr("%1: OFF at %2"))
-                 .arg(muscleDisplayName(h.muscle), degreesText(h.angle_deg)) +
+                 .arg(muscle, degreesText(h.angle_deg)) +
              u'\n' + tr("Drag, or use the arrow keys (Shift: 10°)");
     }
   }
@@ -284,7 +289,10 @@ std::optional<size_t> PatternDialWidget::selectedIndex() const {
   if (!selected_) return std::nullopt;
   const auto hs = handles();
   for (size_t i = 0; i < hs.size(); ++i) {
-    if (hs[i].muscle == selected_->muscle && hs[i].edge == selected_->edge) return i;
+    if (hs[i].muscle == selected_->muscle && hs[i].edge == selected_->edge &&
+        hs[i].leg == selected_->leg) {
+      return i;
+    }
   }
   return std::nullopt;
 }
@@ -293,16 +301,18 @@ std::optional<size_t> PatternDialWidget::selectedIndex() const {
 
 bool PatternDialWidget::moveSelected(double delta_deg) {
   if (!selected_ || patterns_.empty()) return false;
-  const StimulationWindow* w = patterns_.front().pattern.window(selected_->muscle);
+  const StimulationWindow* w = patterns_.front().pattern.window(selected_->leg, selected_->muscle);
   if (w == nullptr) return false;
   const StimulationWindow moved = plot::moveWindowEdge(*w, selected_->edge, delta_deg, limits_);
   if (moved == *w) return false;
-  setWindow(moved);
+  setWindow(selected_->leg, moved);
   return true;
 }
 
-void PatternDialWidget::setWindow(const StimulationWindow& window) {
-  for (StimulationWindow& w : patterns_.front().pattern.muscles) {
+void PatternDialWidget::setWindow(Leg leg, const StimulationWindow& window) {
+  Pattern& pattern = patterns_.front().pattern;
+  for (StimulationWindow& w :
+       leg == Leg::left && !pattern.linked() ? pattern.left_muscles : pattern.muscles) {
     if (w.muscle == window.muscle) w = window;
   }
 }
@@ -320,14 +330,19 @@ void PatternDialWidget::edited() {
 }
 
 QString PatternDialWidget::windowText(const Pattern& pattern, MuscleGroup muscle) const {
-  const StimulationWindow* w = pattern.window(muscle);
-  if (w == nullptr || !plot::drawableWindow(*w)) return tr("not stimulated");
-  QString s = tr("ON %1 → OFF %2")
-                  .arg(degreesText(wrapDegrees(w->on_deg)), degreesText(wrapDegrees(w->off_deg)));
-  if (w->intensity < 1.0) {
-    s += QStringLiteral(" · ") + tr("%1 %").arg(std::round(w->intensity * 100.0), 0, 'f', 0);
-  }
-  return s;
+  const auto legText = [&](Leg leg) {
+    const StimulationWindow* w = pattern.window(leg, muscle);
+    if (w == nullptr || !plot::drawableWindow(*w)) return tr("not stimulated");
+    QString s = tr("ON %1 → OFF %2")
+                    .arg(degreesText(wrapDegrees(w->on_deg)), degreesText(wrapDegrees(w->off_deg)));
+    if (w->intensity < 1.0) {
+      s += QStringLiteral(" · ") + tr("%1 %").arg(std::round(w->intensity * 100.0), 0, 'f', 0);
+    }
+    if (w->ramp_deg > 0.0) s += QStringLiteral(" · ") + tr("ramp %1").arg(degreesText(w->ramp_deg));
+    return s;
+  };
+  if (pattern.linked()) return legText(Leg::right);
+  return tr("R %1; L %2").arg(legText(Leg::right), legText(Leg::left));
 }
 
 void PatternDialWidget::updateAccessibleText() {
@@ -385,7 +400,7 @@ bool PatternDialWidget::event(QEvent* event) {
         }
       }
       if (next) {
-        selected_ = Handle{hs[*next].muscle, hs[*next].edge};
+        selected_ = Handle{hs[*next].muscle, hs[*next].edge, hs[*next].leg};
         update();
         return true;
       }
@@ -428,7 +443,7 @@ void PatternDialWidget::keyPressEvent(QKeyEvent* event) {
   if (!selected_) {
     const auto hs = handles();
     if (hs.empty()) return;
-    selected_ = Handle{hs.front().muscle, hs.front().edge};
+    selected_ = Handle{hs.front().muscle, hs.front().edge, hs.front().leg};
   }
   const Pattern before = patterns_.front().pattern;
   if (moveSelected(delta)) {
@@ -445,7 +460,7 @@ void PatternDialWidget::mousePressEvent(QMouseEvent* event) {
   const auto hs = handles();
   const auto i = plot::hitHandle(hs, fromQ(event->position()), kHandleHitRadius);
   if (i) {
-    selected_ = Handle{hs[*i].muscle, hs[*i].edge};
+    selected_ = Handle{hs[*i].muscle, hs[*i].edge, hs[*i].leg};
     dragging_ = true;
     drag_undo_pushed_ = false;
     drag_start_ = patterns_.front().pattern;
@@ -462,14 +477,17 @@ void PatternDialWidget::mouseMoveEvent(QMouseEvent* event) {
     return;
   }
   const auto pos = handlePosition(*selected_);
-  const StimulationWindow* w = patterns_.front().pattern.window(selected_->muscle);
+  const StimulationWindow* w = patterns_.front().pattern.window(selected_->leg, selected_->muscle);
   if (!pos || w == nullptr) return;
   const DialFrame& f = layout_.dials.front();
   if (plot::dialDistance(f.centre, fromQ(event->position())) < 4.0) return;  // no direction
   // snapped to whole degrees; the edge follows the pointer's shortest turn from where it is
   const double target =
       wrapDegrees(std::round(plot::dialAngle(f.centre, fromQ(event->position()))));
-  const double current = wrapDegrees(selected_->edge == DialEdge::on ? w->on_deg : w->off_deg);
+  // the left track shows a left edge where the right crank is then: + 180°
+  const double shown = selected_->leg == Leg::left ? 180.0 : 0.0;
+  const double current =
+      wrapDegrees((selected_->edge == DialEdge::on ? w->on_deg : w->off_deg) + shown);
   const double delta = plot::signedDegrees(current, target);
   if (delta == 0.0) return;
   const Pattern before = patterns_.front().pattern;
@@ -480,13 +498,15 @@ void PatternDialWidget::mouseMoveEvent(QMouseEvent* event) {
     }
     edited();
     if (const auto p = handlePosition(*selected_)) {
-      const StimulationWindow* now = patterns_.front().pattern.window(selected_->muscle);
+      const StimulationWindow* now =
+          patterns_.front().pattern.window(selected_->leg, selected_->muscle);
+      QString muscle = muscleDisplayName(selected_->muscle);
+      if (selected_->leg == Leg::left) muscle = tr("%1 (left leg)").arg(muscle);
       QToolTip::showText(
           mapToGlobal(p->toPoint()),
           (selected_->edge == DialEdge::on ? tr("%1: ON at %2") : tr("%1: OFF at %2"))
-              .arg(muscleDisplayName(selected_->muscle),
-                   degreesText(
-                       wrapDegrees(selected_->edge == DialEdge::on ? now->on_deg : now->off_deg))),
+              .arg(muscle, degreesText(wrapDegrees(
+                               selected_->edge == DialEdge::on ? now->on_deg : now->off_deg))),
           this);
     }
   }
@@ -507,7 +527,7 @@ void PatternDialWidget::focusInEvent(QFocusEvent* event) {
     if (!hs.empty()) {
       const bool back = event->reason() == Qt::BacktabFocusReason;
       const auto& h = back ? hs.back() : hs.front();
-      selected_ = Handle{h.muscle, h.edge};
+      selected_ = Handle{h.muscle, h.edge, h.leg};
     }
   }
   QWidget::focusInEvent(event);
@@ -618,18 +638,22 @@ void PatternDialWidget::paintEvent(QPaintEvent* /*event*/) {
         const double half = r.band_inner + 0.5 * width;
         p.drawEllipse(c, half, half);
       }
-      const StimulationWindow* w = dp.pattern.window(r.muscle);
-      if (w == nullptr || !plot::drawableWindow(*w)) continue;
-      const double on = wrapDegrees(w->on_deg), off = wrapDegrees(w->off_deg);
       p.setPen(Qt::NoPen);
-      p.setBrush(colour);
-      p.drawPolygon(sectorPolygon(f, r.right_inner, r.right_outer, on, off));
-      if (r.left_outer > r.left_inner) {
+      const StimulationWindow* w = dp.pattern.window(r.muscle);
+      if (w != nullptr && plot::drawableWindow(*w)) {
+        p.setBrush(colour);
+        p.drawPolygon(sectorPolygon(f, r.right_inner, r.right_outer, wrapDegrees(w->on_deg),
+                                    wrapDegrees(w->off_deg)));
+      }
+      const StimulationWindow* left = dp.pattern.window(Leg::left, r.muscle);
+      if (r.left_outer > r.left_inner && left != nullptr && plot::drawableWindow(*left)) {
+        // the left leg's window, in its own crank angle, drawn where the right crank is
         QColor light = colour;
         light.setAlphaF(static_cast<float>(kLeftAlpha));
         p.setBrush(light);
-        p.drawPolygon(sectorPolygon(f, r.left_inner, r.left_outer, wrapDegrees(on + 180.0),
-                                    wrapDegrees(off + 180.0)));
+        p.drawPolygon(sectorPolygon(f, r.left_inner, r.left_outer,
+                                    wrapDegrees(wrapDegrees(left->on_deg) + 180.0),
+                                    wrapDegrees(wrapDegrees(left->off_deg) + 180.0)));
       }
     }
     // ticks, labels and top dead centre
@@ -741,7 +765,9 @@ void PatternDialWidget::paintEvent(QPaintEvent* /*event*/) {
     for (size_t i = 0; i < hs.size(); ++i) {
       const plot::DialHandle& h = hs[i];
       const DialRing* r = plot::findRing(f, h.muscle);
-      const double track_w = r != nullptr ? r->right_outer - r->right_inner : 10.0;
+      const double track_w = r == nullptr         ? 10.0
+                             : h.leg == Leg::left ? r->left_outer - r->left_inner
+                                                  : r->right_outer - r->right_inner;
       const double rv = std::clamp(track_w / 2.0 + 3.0, 8.0, 14.0);
       const QPointF at = toQ(h.position);
       const QColor colour = muscleQColor(h.muscle);

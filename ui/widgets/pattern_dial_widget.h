@@ -3,10 +3,10 @@
 // geometry (engine/plot/dial_geometry.h) so this widget and the SVG dial of the report
 // cannot drift apart. Crank angle 0° (right pedal at top dead centre) at the top,
 // increasing clockwise (forward). One ring per muscle group: right leg solid, left leg
-// (+180°) lighter. Up to three patterns side by side; an optional crank marker.
-// Editable mode (one pattern): drag the ON/OFF handles, arrow keys move the focused
-// handle by 1° (Shift: 10°), Tab / Shift+Tab cycle handles, Ctrl+Z undoes; edits stay
-// within the limits given. Tooltips tell the angle under the pointer.
+// lighter (its windows + 180°: linked legs show the right's, unlinked their own). Up to three
+// patterns side by side; an optional crank marker. Editable mode (one pattern): drag the ON/OFF
+// handles, arrow keys move the focused handle by 1° (Shift: 10°), Tab / Shift+Tab cycle handles,
+// Ctrl+Z undoes; edits stay within the limits given. Tooltips tell the angle under the pointer.
 #include <QWidget>
 #include <optional>
 #include <vector>
@@ -42,9 +42,12 @@ class PatternDialWidget : public QWidget {
   void setWindowLimits(const plot::WindowLimits& limits);
   [[nodiscard]] plot::WindowLimits windowLimits() const;
 
+  // A window edge of the edited pattern; left-leg handles exist only when its legs are
+  // unlinked (linked legs are edited on the right track, the left follows).
   struct Handle {
     MuscleGroup muscle = MuscleGroup::quadriceps;
     plot::DialEdge edge = plot::DialEdge::on;
+    Leg leg = Leg::right;
     bool operator==(const Handle&) const = default;
   };
   // The handle keyboard edits move (editable mode), if any.
@@ -100,7 +103,7 @@ class PatternDialWidget : public QWidget {
   [[nodiscard]] std::vector<plot::DialHandle> handles() const;
   [[nodiscard]] std::optional<size_t> selectedIndex() const;
   bool moveSelected(double delta_deg);
-  void setWindow(const StimulationWindow& window);
+  void setWindow(Leg leg, const StimulationWindow& window);
   void pushUndo();
   void edited();
   void updateAccessibleText();

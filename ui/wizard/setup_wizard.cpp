@@ -2,9 +2,13 @@
 
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDir>
 #include <QKeyEvent>
+#include <QMenu>
+#include <QToolButton>
 #include <QVBoxLayout>
 
+#include "therapist/therapist_window.h"
 #include "wizard/compare_page.h"
 #include "wizard/finetune_page.h"
 #include "wizard/measure_page.h"
@@ -65,6 +69,25 @@ SetupWizard::SetupWizard(WizardConfig options, QWidget* parent) : QWizard(parent
     sl->addWidget(steps_[static_cast<size_t>(k)]);
   }
   sl->addStretch(1);
+  // the menu: where the therapist's workspace opens from (the same binary, this project)
+  menu_button_ = new QToolButton(side);
+  menu_button_->setText(tr("&Menu"));
+  menu_button_->setAccessibleName(tr("Menu"));
+  menu_button_->setPopupMode(QToolButton::InstantPopup);
+  menu_button_->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  menu_button_->setMinimumHeight(kMinControlHeight);
+  menu_button_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+  auto* menu = new QMenu(menu_button_);
+  therapist_action_ = menu->addAction(tr("Open the &therapist's workspace…"));
+  therapist_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_T));
+  therapist_action_->setShortcutContext(Qt::ApplicationShortcut);
+  therapist_action_->setToolTip(
+      tr("Review, adjust and approve this rider's patterns (a separate window; the wizard "
+         "goes on)"));
+  addAction(therapist_action_);
+  menu_button_->setMenu(menu);
+  connect(therapist_action_, &QAction::triggered, this, [this] { openTherapistWorkspace(); });
+  sl->addWidget(menu_button_);
   estop_ = new QPushButton(tr("EMERGENCY\nSTOP"), side);
   estop_->setObjectName("emergencyStop");
   estop_->setAccessibleName(tr("Emergency stop"));
@@ -109,6 +132,28 @@ SetupWizard::SetupWizard(WizardConfig options, QWidget* parent) : QWizard(parent
 }
 
 SetupWizard::~SetupWizard() { qApp->removeEventFilter(this); }
+
+TherapistWindow* SetupWizard::openTherapistWorkspace() {
+  if (therapist_ == nullptr) {
+    therapist_ = new TherapistWindow;  // top level; deleted with the wizard or on close
+    therapist_->setAttribute(Qt::WA_DeleteOnClose);
+    connect(this, &QObject::destroyed, therapist_, &QObject::deleteLater);
+    QStringList projects;
+    const QDir folder(state_->options().projects_dir);
+    for (const QString& name : folder.entryList({QStringLiteral("*.fescycle")}, QDir::Files)) {
+      projects << folder.filePath(name);
+    }
+    therapist_->addProjects(projects);
+    // the rider the wizard has open, on its own connection (WAL: neither blocks the other)
+    if (state_->hasProject()) {
+      therapist_->openProject(QString::fromStdString(state_->project().path()));
+    }
+  }
+  therapist_->show();
+  therapist_->raise();
+  therapist_->activateWindow();
+  return therapist_;
+}
 
 void SetupWizard::updateSteps(int id) {
   for (int k = 0; k < kPageCount; ++k) {

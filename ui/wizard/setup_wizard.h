@@ -9,7 +9,9 @@
 // Esc does nothing (it does not close the window by accident); closing the window at any
 // point keeps all completed work, and the project reopens on the same page.
 #include <QLabel>
+#include <QPointer>
 #include <QPushButton>
+#include <QToolButton>
 #include <QWizard>
 #include <array>
 
@@ -27,6 +29,7 @@ class RigPage;
 class SessionsPage;
 class FineTunePage;
 class ComparePage;
+class TherapistWindow;
 
 class SetupWizard final : public QWizard {
   Q_OBJECT
@@ -45,6 +48,10 @@ class SetupWizard final : public QWizard {
   SessionsPage* sessionsPage() const { return sessions_; }
   FineTunePage* fineTunePage() const { return finetune_; }
   ComparePage* comparePage() const { return compare_; }
+  // Menu > Open the therapist's workspace (Ctrl+Shift+T): the workspace window with the
+  // projects folder's riders and this project open; the same window again if it is open.
+  TherapistWindow* openTherapistWorkspace();
+  QAction* therapistAction() const { return therapist_action_; }
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
@@ -57,6 +64,9 @@ class SetupWizard final : public QWizard {
   void updateEmergencyStop();
 
   WizardState* state_ = nullptr;
+  QToolButton* menu_button_ = nullptr;
+  QAction* therapist_action_ = nullptr;
+  QPointer<TherapistWindow> therapist_;
   WelcomePage* welcome_ = nullptr;
   MeasurePage* measure_ = nullptr;
   ModelPage* model_ = nullptr;
