@@ -153,6 +153,11 @@ class Store {
   };
   // Errors: a transaction already open on this connection, or SQLite's (busy, I/O).
   [[nodiscard]] Result<Transaction> beginTransaction();
+  // A read transaction: every read on this connection until the transaction ends (it is
+  // destroyed; commit() ends it too) sees one snapshot of the file, however another
+  // connection writes meanwhile; in WAL mode it never blocks that writer. What a reader
+  // that combines several queries (the therapist's workspace) reads through.
+  [[nodiscard]] Result<Transaction> beginReadTransaction() const;
 
  private:
   struct Close {

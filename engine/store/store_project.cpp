@@ -29,6 +29,22 @@ Result<Store::Transaction> Store::beginTransaction() {
   return Transaction(db_.get(), path_);
 }
 
+Result<Store::Transaction> Store::beginReadTransaction() const {
+  if (!sqlite3_get_autocommit(db_.get())) {
+    return Error{path_ + ": begin read transaction: one is already open on this connection"};
+  }
+  if (std::string error = detail::execute(db_.get(), "BEGIN DEFERRED"); !error.empty()) {
+    return Error{path_ + ": begin read transaction: " + error};
+  }
+  // a deferred transaction takes its snapshot at the first read: take it now
+  if (std::string error = detail::execute(db_.get(), "SELECT count(*) FROM sqlite_schema");
+      !error.empty()) {
+    sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    return Error{path_ + ": begin read transaction: " + error};
+  }
+  return Transaction(db_.get(), path_);
+}
+
 Store::Transaction::Transaction(Transaction&& other) noexcept
     : db_(other.db_), path_(std::move(other.path_)) {
   other.db_ = nullptr;

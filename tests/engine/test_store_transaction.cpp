@@ -124,6 +124,25 @@ TEST(StoreTransaction, OneAtATimePerConnection) {
   EXPECT_NE(second.error().find("already open"), std::string::npos) << second.error();
 }
 
+// A read transaction sees one snapshot while another connection commits, without
+// blocking it; the reader sees the new rows once its transaction ends.
+TEST(StoreTransaction, AReadTransactionSeesOneSnapshot) {
+  const std::string path = freshPath("read.db");
+  Store writer = openOrFail(path);
+  Store reader = openOrFail(path);
+  ASSERT_TRUE(writeRun(writer, tenSamples()));
+  const auto before = reader.countRows("session_samples");
+  ASSERT_TRUE(before) << before.error();
+  {
+    auto read = reader.beginReadTransaction();
+    ASSERT_TRUE(read) << read.error();
+    ASSERT_TRUE(writeRun(writer, tenSamples()));  // commits while the reader reads
+    EXPECT_EQ(reader.countRows("session_samples").value(), before.value());
+    EXPECT_FALSE(reader.beginReadTransaction());  // one at a time per connection
+  }
+  EXPECT_EQ(reader.countRows("session_samples").value(), 2 * before.value());
+}
+
 TEST(StoreTransaction, ASchemaOneFileUpgradesWithItsRows) {
   const std::string path = freshPath("v1.db");
   {

@@ -5,6 +5,9 @@
 namespace fes::ui {
 
 Result<ProjectSnapshot> readSnapshot(const project::RiderProject& project) {
+  // one snapshot of the file for every query below, whatever a writer commits meanwhile
+  auto read = project.store().beginReadTransaction();
+  if (!read) return Error{read.error()};
   ProjectSnapshot s;
   s.path = project.path();
   auto summary = project.summary();
