@@ -170,9 +170,11 @@ bool RehaStimStimulator::apply(const session::StimulationCommand& command) {
   // the device's pulse per RehaStim channel, and the channel list of those that pulse
   std::array<RehaStimPulse, sm::kChannels> pulses{};
   uint8_t channel_stim = 0;
+  uint8_t wired = 0;
   for (size_t c = 0; c < command.channels.size(); ++c) {
     const int ch = config_.channel_map[c];
     if (ch == 0) continue;  // not wired
+    wired = static_cast<uint8_t>(wired | (1u << (ch - 1)));
     const auto pulse = toDevicePulse(command.channels[c]);
     if (!pulse) {
       return fail("command refused: channel " + std::to_string(c) + " current " +
@@ -194,6 +196,8 @@ bool RehaStimStimulator::apply(const session::StimulationCommand& command) {
     return error.empty() ? true : fail(error);
   }
 
+  // fixed list: every wired channel stays in it, the silent ones with a 0 us / 0 mA pulse
+  if (config_.channel_list == RehaStimChannelList::all_wired) channel_stim = wired;
   const auto main_time = sm::mainTimeForFrequency(command.frequency_Hz);
   if (!main_time) return fail("command refused: " + main_time.error());
   sm::InitFields init;

@@ -5,10 +5,12 @@
 // Channels: FES Cycle channel c (session::channelOf(leg, group): 0-2 right quadriceps,
 // hamstrings, gluteus; 3-5 left) drives RehaStim channel channel_map[c] (1..8; 0 = not
 // wired, never stimulated). The channel list holds the channels that pulse in the
-// command (current and width both non-zero after conversion); when that set or the
-// frequency changes, apply() sends an init, then every apply() sends an update, each
-// waited for its acknowledgement. A command with no pulsing channel sends a stop. Single
-// pulses only (Mode 0), no low-frequency channels.
+// command (current and width both non-zero after conversion), or with
+// RehaStimChannelList::all_wired every wired channel (silent ones get 0 us / 0 mA, so a
+// muscle switching on or off needs no new init); when the list or the frequency changes,
+// apply() sends an init, then every apply() sends an update, each waited for its
+// acknowledgement. A command with no pulsing channel sends a stop. Single pulses only
+// (Mode 0), no low-frequency channels.
 //
 // Conversion to the device's steps, never above the command: current rounded DOWN to the
 // 2 mA step (0..126 mA; above 126 -> 126), pulse width DOWN to whole us (above 500 ->
@@ -49,10 +51,15 @@ inline constexpr double kRehaStimMaxCurrent_mA = 126.0;
 inline constexpr double kRehaStimMinPulseWidth_us = 20.0;
 inline constexpr double kRehaStimMaxPulseWidth_us = 500.0;
 
+enum class RehaStimChannelList { pulsing, all_wired };
+
 struct RehaStimConfig {
   std::string port_path;  // /dev/ttyUSB0, or a pty slave in the tests
   // RehaStim channel (1..8) per FES Cycle channel, 0 = not wired
   std::array<int, session::kStimulationChannels> channel_map{1, 2, 3, 4, 5, 6};
+  // pulsing: the list follows the muscles that are on (an init at every on/off edge);
+  // all_wired: one list for the whole session (an init only on a new frequency).
+  RehaStimChannelList channel_list = RehaStimChannelList::pulsing;
   // The device answers in about 2 ms; an answer later than this is a lost device.
   std::chrono::milliseconds ack_timeout{50};
   // One packet (at most 25 bytes = 2.4 ms at 115200 8N2) held back longer is a stuck port.

@@ -217,6 +217,32 @@ TEST(RehaStimSerial, InitThenUpdatesAreTheExpectedBytesAndRoundTripIsMeasured) {
   EXPECT_EQ(stim.deviceFault(), "");
 }
 
+TEST(RehaStimSerial, AllWiredChannelListNeedsNoInitWhenAMuscleSwitches) {
+  FakeRehaStim fake;
+  auto config = configFor(fake);
+  config.channel_list = fes::devices::RehaStimChannelList::all_wired;
+  config.channel_map = {1, 2, 0, 5, 6, 0};  // gluteus not wired
+  auto stim = RehaStimStimulator::open(config).value();
+  auto c = twoChannels();  // right quadriceps (1) and left hamstrings (6)
+  ASSERT_TRUE(stim->apply(c));
+  c.channels[session::channelOf(0, fes::MuscleGroup::hamstrings)] = {50.0, 200.0};  // on
+  c.channels[session::channelOf(1, fes::MuscleGroup::hamstrings)] = {};             // off
+  c.channels[session::channelOf(0, fes::MuscleGroup::gluteus_maximus)] = {90.0, 300.0};
+  ASSERT_TRUE(stim->apply(c));
+  ASSERT_TRUE(fake.waitFor(3, 1000ms));
+  std::this_thread::sleep_for(20ms);
+  const auto got = fake.received();
+  ASSERT_EQ(got.size(), 3u);  // one init for both commands
+  // channels 1, 2, 5, 6: two per module, t2 >= 3 ms
+  EXPECT_EQ(std::get<sm::InitFields>(*got[0].frame.command), (sm::InitFields{0, 0x33, 0, 3, 48}));
+  EXPECT_EQ(std::get<sm::UpdateFields>(*got[1].frame.command),
+            (sm::UpdateFields{{{0, 300, 60}, {0, 0, 0}, {0, 0, 0}, {0, 250, 40}}}));
+  // the unwired gluteus is never stimulated
+  EXPECT_EQ(std::get<sm::UpdateFields>(*got[2].frame.command),
+            (sm::UpdateFields{{{0, 300, 60}, {0, 200, 50}, {0, 0, 0}, {0, 0, 0}}}));
+  EXPECT_TRUE(fake.violations().empty()) << fake.violations().front();
+}
+
 TEST(RehaStimSerial, ErrorAcknowledgementFailsApplyWithTheDevicesFault) {
   FakeRehaStim fake;
   auto stim = RehaStimStimulator::open(configFor(fake)).value();
