@@ -94,7 +94,10 @@ int runSimToRealStudy(const QStringList& arguments) {
   std::vector<std::string> not_started, failed;
   for (int k = 0; k < riders; ++k) {
     const std::string spec = std::to_string(static_cast<long long>(first) + k);
-    auto rig = devices::VirtualRig::create(setup.value(), spec, options.stimulation);
+    const auto limits = devices::limitsFromSettings(options.stimulation, "stimulation settings");
+    if (!limits) return invalid(limits.error());
+    auto rig =
+        devices::VirtualRig::create(setup.value(), spec, options.stimulation, limits.value());
     if (!rig) return invalid("rider " + spec + ": " + rig.error());
     auto r = pipeline::runRiderStages(*rig.value(), options, trained);
     if (!r) {

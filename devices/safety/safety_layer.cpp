@@ -31,11 +31,15 @@ const char* toString(SafetyFault fault) {
       return "crank stall";
     case SafetyFault::lost_device:
       return "lost device";
+    case SafetyFault::device_fault:
+      return "device fault";
+    case SafetyFault::controller_lapse:
+      return "controller lapse";
   }
   return "unknown fault";
 }
 
-Result<std::unique_ptr<SafetyLayer>> SafetyLayer::create(session::Stimulator& device,
+Result<std::unique_ptr<SafetyLayer>> SafetyLayer::create(StimulatorDevice& device,
                                                          session::CrankSensor& sensor,
                                                          const session::SessionClock& clock,
                                                          const SafetyLimits& limits) {
@@ -45,11 +49,44 @@ Result<std::unique_ptr<SafetyLayer>> SafetyLayer::create(session::Stimulator& de
   return std::unique_ptr<SafetyLayer>(new SafetyLayer(device, sensor, clock, limits));
 }
 
-SafetyLayer::SafetyLayer(session::Stimulator& device, session::CrankSensor& sensor,
+SafetyLayer::SafetyLayer(StimulatorDevice& device, session::CrankSensor& sensor,
                          const session::SessionClock& clock, const SafetyLimits& limits)
     : device_(device), sensor_(sensor), clock_(clock), limits_(limits) {
   last_sent_.frequency_Hz = limits_.min_frequency_Hz;
   armed_s_ = last_forward_s_ = clock_.now_s();
+}
+
+SafetyLayer::~SafetyLayer() = default;
+
+Result<bool> SafetyLayer::startWatchdog(std::chrono::milliseconds timeout) {
+  if (timeout.count() <= 0) {
+    return Error{"safety layer: watchdog timeout = " + std::to_string(timeout.count()) +
+                 " ms must be positive"};
+  }
+  lapse_watchdog_.reset();  // joins the old one first
+  lapse_watchdog_ = std::make_unique<CommandLapseWatchdog>(
+      device_, timeout,
+      [this](const std::string& reason) { latch(SafetyFault::controller_lapse, reason); });
+  return true;
+}
+
+std::string SafetyLayer::stopReason() const {
+  const SafetyFault f = fault();
+  if (f == SafetyFault::none) return {};
+  const std::lock_guard lock(detail_mutex_);
+  return fault_detail_.empty() ? toString(f) : toString(f) + std::string(": ") + fault_detail_;
+}
+
+void SafetyLayer::controllerAlive(bool stimulating) {
+  if (lapse_watchdog_) lapse_watchdog_->commandArrived(stimulating);
+}
+
+bool SafetyLayer::deviceFaulted() {
+  const std::string text = device_.deviceFault();
+  if (text.empty()) return false;
+  latch(SafetyFault::device_fault, text);
+  last_sent_.channels = {};
+  return true;
 }
 
 void SafetyLayer::stopDevice() {
@@ -57,21 +94,37 @@ void SafetyLayer::stopDevice() {
   last_sent_.channels = {};
 }
 
-void SafetyLayer::latch(SafetyFault reason) {
-  SafetyFault expected = SafetyFault::none;
-  fault_.compare_exchange_strong(expected, reason, std::memory_order_acq_rel);
+void SafetyLayer::latch(SafetyFault reason, const std::string& detail) {
+  {
+    // the fault is published BEFORE the stop: a send() forwarding meanwhile either lands
+    // before this stop (and is stopped by it) or sees the latch after forwarding and stops
+    const std::lock_guard lock(detail_mutex_);
+    SafetyFault expected = SafetyFault::none;
+    if (fault_.compare_exchange_strong(expected, reason, std::memory_order_acq_rel)) {
+      fault_detail_ = detail;
+    }
+  }
   device_.stopAll();
 }
 
-void SafetyLayer::emergencyStop() { latch(SafetyFault::emergency_stop); }
+void SafetyLayer::emergencyStop(const std::string& cause) {
+  device_.stopAll();  // at once, before even the latch's short lock
+  latch(SafetyFault::emergency_stop, cause);
+}
 
 void SafetyLayer::stopAll() {
   stopped_.store(true, std::memory_order_release);
   device_.stopAll();
+  controllerAlive(false);
 }
 
 void SafetyLayer::reset() {
-  fault_.store(SafetyFault::none, std::memory_order_release);
+  {
+    const std::lock_guard lock(detail_mutex_);
+    fault_.store(SafetyFault::none, std::memory_order_release);
+    fault_detail_.clear();
+  }
+  if (lapse_watchdog_) lapse_watchdog_->rearm();
   stopped_.store(false, std::memory_order_release);
   last_sent_.channels = {};
   armed_s_ = last_forward_s_ = clock_.now_s();
@@ -115,14 +168,18 @@ session::StimulationCommand SafetyLayer::clamp(const session::StimulationCommand
     double current = std::min(positiveOrZero(in.current_mA), limits_.max_current_mA[c]);
     current = std::min(current, last_sent_.channels[c].current_mA + rise_mA);
     const double width = std::min(positiveOrZero(in.pulse_width_us), limits_.max_pulse_width_us);
+    // the charge limit keeps the width and lowers the current (the width sets the
+    // muscles' recruitment time course the controller chose)
+    if (width > 0.0) current = std::min(current, limits_.max_charge_per_pulse_uC * 1000.0 / width);
     if (current > 0.0 && width > 0.0) out.channels[c] = {current, width};
   }
   return out;
 }
 
 bool SafetyLayer::send(const session::StimulationCommand& command) {
-  if (latched()) {
+  if (latched() || deviceFaulted()) {
     stopDevice();
+    controllerAlive(false);
     return false;
   }
   const double now = clock_.now_s();
@@ -134,37 +191,47 @@ bool SafetyLayer::send(const session::StimulationCommand& command) {
   if (const SafetyFault f = watchdog(now, stimulates(safe)); f != SafetyFault::none) {
     latch(f);
     last_sent_.channels = {};
+    controllerAlive(false);
     return false;
   }
   if (latched()) {  // an emergency stop from another thread meanwhile
     last_sent_.channels = {};
+    controllerAlive(false);
     return false;
   }
-  if (!device_.send(safe)) {
+  if (!device_.apply(safe)) {
     latch(SafetyFault::lost_device);
     last_sent_.channels = {};
+    controllerAlive(false);
     return false;
   }
-  // an emergency stop from another thread may have come while the command was being
-  // forwarded (it does not wait for us): stop again so that the device never stays on
+  // an emergency stop (or the watchdog) from another thread may have come while the
+  // command was being forwarded (they do not wait for us): stop again so that the device
+  // never stays on
   if (latched()) {
     stopDevice();
     return false;
   }
   last_sent_ = safe;
   last_forward_s_ = now;
+  controllerAlive(stimulates(safe));
   return true;
 }
 
 bool SafetyLayer::check() {
-  if (latched()) {
+  if (latched() || deviceFaulted()) {
     stopDevice();
     return false;
   }
   const SafetyFault f = watchdog(clock_.now_s(), stimulates(last_sent_));
-  if (f == SafetyFault::none) return true;
+  if (f == SafetyFault::none) {
+    // a controller that checks is alive: the device goes on applying last_sent_
+    controllerAlive(stimulates(last_sent_));
+    return true;
+  }
   latch(f);
   last_sent_.channels = {};
+  controllerAlive(false);
   return false;
 }
 

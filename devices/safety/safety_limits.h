@@ -5,6 +5,7 @@
 #include <array>
 #include <string>
 
+#include "core/result.h"
 #include "session/rig_ports.h"
 
 namespace fes::devices {
@@ -14,11 +15,19 @@ namespace fes::devices {
 inline constexpr double kDeviceMaxCurrent_mA = 127.0;
 inline constexpr double kDeviceMaxPulseWidth_us = 500.0;
 inline constexpr double kDeviceMaxFrequency_Hz = 100.0;
+// charge per pulse, uC = mA x us / 1000: 127 mA x 500 us
+inline constexpr double kDeviceMaxChargePerPulse_uC = 63.5;
 
+// The defaults are the device's range: a rig is never built with them, but with the
+// limits of the rider's configured settings (limitsFromSettings), which may only be lower.
 struct SafetyLimits {
   // per channel (session::channelOf(leg, group)), mA
   std::array<double, session::kStimulationChannels> max_current_mA{127, 127, 127, 127, 127, 127};
   double max_pulse_width_us = 500.0;
+  // Charge per pulse (current x width / 1000) on any channel: what recruits and what
+  // heats the skin under the electrode. A command above it keeps its width and gets its
+  // current scaled down so that current x width equals the limit.
+  double max_charge_per_pulse_uC = kDeviceMaxChargePerPulse_uC;
   double min_frequency_Hz = 10.0;  // below ~10 Hz FES gives twitches, not a contraction
   double max_frequency_Hz = 50.0;  // above ~50 Hz fatigue grows with no gain in force
   // Ramp: a channel's current may rise by at most this much per second of session time
@@ -41,5 +50,18 @@ struct SafetyLimits {
 // `source`, the field, the value and the range.
 std::string validateSafetyLimits(const SafetyLimits& limits,
                                  const std::string& source = "safety limits");
+
+// The limits of a rider's configured stimulation: per channel the configured maximum
+// current, the configured pulse width, the frequency window [min(10 Hz, f), f] around the
+// configured frequency f, the charge per pulse the largest configured current x width;
+// the watchdog rules at their defaults. Fails (naming `source`, the field and the device's
+// range) when the settings lie outside what the device can do.
+Result<SafetyLimits> limitsFromSettings(const session::StimulationSettings& settings,
+                                        const std::string& source);
+
+// Empty when every configured value lies inside `limits` (what a rig may be built with);
+// else one line naming `source`, the field, the value and the limit.
+std::string checkSettingsWithinLimits(const session::StimulationSettings& settings,
+                                      const SafetyLimits& limits, const std::string& source);
 
 }  // namespace fes::devices

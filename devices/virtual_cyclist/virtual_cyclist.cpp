@@ -1,5 +1,6 @@
 #include "virtual_cyclist/virtual_cyclist.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -24,21 +25,22 @@ bool stimulates(const session::StimulationCommand& command) {
 
 }  // namespace
 
-// The raw simulated stimulator: forwards to the cyclist (send on the session thread,
-// stopAll from any thread). lastApplied() is what the muscles receive now.
-class VirtualCyclist::Device final : public session::Stimulator {
+// The raw simulated stimulator: forwards to the cyclist (apply and deviceFault on the
+// session thread, stopAll from any thread).
+class VirtualCyclist::Device final : public StimulatorDevice {
  public:
   explicit Device(VirtualCyclist& cyclist) : cyclist_(cyclist) {}
-  bool send(const session::StimulationCommand& command) override {
+  bool apply(const session::StimulationCommand& command) override {
     return cyclist_.sendCommand(command);
   }
   void stopAll() override { cyclist_.requestStop(); }
-  std::optional<session::StimulationCommand> lastApplied() const override {
-    return cyclist_.appliedCommand();
+  std::string deviceFault() const override {
+    return cyclist_.now_s() >= cyclist_.device_fault_from_s_ - kTimeEps_s
+               ? cyclist_.device_fault_text_
+               : std::string{};
   }
-  std::string stopReason() const override {
-    return cyclist_.now_s() >= cyclist_.link_lost_from_s_ - kTimeEps_s ? "lost device (link lost)"
-                                                                       : "";
+  std::string describe() const override {
+    return "virtual cyclist's stimulator ('" + cyclist_.truth().name + "')";
   }
 
  private:
@@ -75,7 +77,7 @@ VirtualCyclist::VirtualCyclist(CyclingModel model, const RiderTruth& truth,
 
 VirtualCyclist::~VirtualCyclist() = default;
 
-session::Stimulator& VirtualCyclist::device() { return *device_; }
+StimulatorDevice& VirtualCyclist::device() { return *device_; }
 
 double VirtualCyclist::now_s() const { return static_cast<double>(steps_) * h_; }
 
@@ -131,8 +133,12 @@ void VirtualCyclist::injectCrankStall(double from_s) {
   stall_from_s_ = from_s;
   jam_angle_rad_.reset();
 }
+void VirtualCyclist::injectDeviceFault(double from_s, const std::string& text) {
+  device_fault_from_s_ = from_s;
+  device_fault_text_ = text.empty() ? "fault" : text;
+}
 void VirtualCyclist::clearFailures() {
-  stale_from_s_ = link_lost_from_s_ = stall_from_s_ = kNever;
+  stale_from_s_ = link_lost_from_s_ = stall_from_s_ = device_fault_from_s_ = kNever;
   jam_angle_rad_.reset();
 }
 
@@ -190,8 +196,8 @@ void VirtualCyclist::advanceOneStep() {
     honoured_stop_epoch_ = epoch;
     applyCommand(session::StimulationCommand{.channels = {}, .frequency_Hz = 0.0});
   }
-  // a lost link: the stimulator's own watchdog stops the pulses
-  if (now >= link_lost_from_s_ - kTimeEps_s) {
+  // a lost link or a fault: the stimulator's own watchdog stops the pulses
+  if (now >= std::min(link_lost_from_s_, device_fault_from_s_) - kTimeEps_s) {
     in_flight_.clear();
     if (stimulates(applied_)) {
       applyCommand(session::StimulationCommand{.channels = {}, .frequency_Hz = 0.0});

@@ -18,9 +18,11 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <string>
 
 #include "core/result.h"
 #include "model/cycling_state.h"
+#include "safety/stimulator_device.h"
 #include "session/rig_ports.h"
 #include "setup/setup.h"
 #include "virtual_cyclist/rider_truth.h"
@@ -50,9 +52,10 @@ class VirtualCyclist final : public session::CrankSensor,
   // Simulates whole physics steps until now_s() >= time_s (25 ms = 7 steps of 3.571 ms).
   void waitUntil(double time_s) override;
   void setAssistTorque(double torque_Nm) override;
-  // The raw simulated stimulator. Sessions must not use it directly: wrap it in the
-  // safety layer (devices/safety) and give the session only the layer.
-  session::Stimulator& device();
+  // The raw simulated stimulator: a StimulatorDevice, not a session::Stimulator, so it
+  // cannot be given to a session; only the safety layer (devices/safety) wraps it into one.
+  // Tests reach it here to drive the muscles directly.
+  StimulatorDevice& device();
 
   // --- sessions ---
   // Crank at rest at `start_crank_deg`, session clock 0, no stimulation, no assist, no
@@ -72,6 +75,8 @@ class VirtualCyclist final : public session::CrankSensor,
   void injectStaleSensor(double from_s);  // no reading delivered any more
   void injectLinkLoss(double from_s);     // send() refuses; the device stops stimulating
   void injectCrankStall(double from_s);   // the crank jams (a stiff brake holds it)
+  // the stimulator reports `text` as its own fault (an electrode off) and stops
+  void injectDeviceFault(double from_s, const std::string& text);
   void clearFailures();
 
   // --- the truth, for tests and reports only: never passed to the learner ---
@@ -132,6 +137,8 @@ class VirtualCyclist final : public session::CrankSensor,
   double stale_from_s_ = kNever;
   double link_lost_from_s_ = kNever;
   double stall_from_s_ = kNever;
+  double device_fault_from_s_ = kNever;
+  std::string device_fault_text_;
   std::optional<double> jam_angle_rad_;
 };
 

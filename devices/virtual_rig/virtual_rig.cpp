@@ -6,6 +6,14 @@ Result<std::unique_ptr<VirtualRig>> VirtualRig::create(const Setup& measured,
                                                        const std::string& spec,
                                                        const session::StimulationSettings& settings,
                                                        const SafetyLimits& limits) {
+  if (const std::string problem = validateSafetyLimits(limits); !problem.empty()) {
+    return Error{problem};
+  }
+  if (const std::string problem =
+          checkSettingsWithinLimits(settings, limits, "stimulation settings");
+      !problem.empty()) {
+    return Error{problem};
+  }
   auto truth = parseRiderSpec(spec);
   if (!truth) return Error{truth.error()};
   auto cyclist = VirtualCyclist::create(measured, truth.value(), settings);
@@ -38,10 +46,14 @@ void VirtualRig::prepareSession(double start_crank_deg) {
 }
 
 bool VirtualRig::clearSafetyStop() {
-  // a pressed emergency stop is the user's to clear, never the method's, and a lost
-  // device stays lost; a stall or a stale sensor ends only that session
+  // a pressed emergency stop is the user's to clear, never the method's, a lost device
+  // stays lost and a device's own fault (an electrode off) needs a person; a stall, a
+  // stale sensor or a controller lapse ends only that session
   const SafetyFault fault = safety_->fault();
-  if (fault == SafetyFault::emergency_stop || fault == SafetyFault::lost_device) return false;
+  if (fault == SafetyFault::emergency_stop || fault == SafetyFault::lost_device ||
+      fault == SafetyFault::device_fault) {
+    return false;
+  }
   safety_->reset();
   return true;
 }

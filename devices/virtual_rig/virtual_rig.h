@@ -1,7 +1,10 @@
 #pragma once
 // The virtual cyclist as a rig a method can run sessions on: the cyclist's sensor,
-// clock and assist, and its stimulator behind the safety layer. The raw simulated
-// stimulator never leaves this class, so every stimulation goes through the layer.
+// clock and assist, and its stimulator behind the safety layer. The rig exposes the layer
+// only; the cyclist's raw device is a StimulatorDevice, which no session can take.
+// The session clock is simulated as fast as the CPU allows, so the layer runs without the
+// wall-clock watchdog (SafetyLayer::startWatchdog): a frozen controller freezes the
+// simulated time and with it the stimulation.
 #include <memory>
 #include <string>
 
@@ -15,9 +18,11 @@ namespace fes::devices {
 class VirtualRig final : public session::SessionRig {
  public:
   // `spec`: a profile name or a seed (parseRiderSpec); errors name the allowed values.
+  // `limits` are required (limitsFromSettings(settings, ...) for the rider's own); settings
+  // that exceed them are refused, naming the field and the limit.
   static Result<std::unique_ptr<VirtualRig>> create(const Setup& measured, const std::string& spec,
                                                     const session::StimulationSettings& settings,
-                                                    const SafetyLimits& limits = {});
+                                                    const SafetyLimits& limits);
 
   session::RigPorts ports() override;
   void rest(double seconds) override;

@@ -31,8 +31,9 @@ BENCHMARK(BM_SimulatePattern10s)->Unit(benchmark::kMillisecond);
 
 void BM_VirtualCyclist10s(benchmark::State& bench) {
   auto rider = fes::devices::VirtualCyclist::create(fes::Setup{}, fes::devices::typicalRider());
-  auto layer = fes::devices::SafetyLayer::create(rider.value()->device(), *rider.value(),
-                                                 *rider.value());
+  auto layer = fes::devices::SafetyLayer::create(
+      rider.value()->device(), *rider.value(), *rider.value(),
+      fes::devices::limitsFromSettings({}, "default settings").value());
   fes::devices::VirtualCyclist& vc = *rider.value();
   const fes::Pattern pattern = benchPattern();
   for (auto _ : bench) {

@@ -69,8 +69,9 @@ std::string projectPath(const std::string& name) {
 
 // The rig the run's settings describe (as --headless and the wizard build it).
 std::unique_ptr<devices::VirtualRig> rigOf(const RunSettings& s) {
-  auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), s.rig_spec,
-                                         s.options.stimulation);
+  auto rig = devices::VirtualRig::create(
+      fes::testing::shippedDefaultSetup(), s.rig_spec, s.options.stimulation,
+      devices::limitsFromSettings(s.options.stimulation, "run settings").value());
   EXPECT_TRUE(rig) << rig.error();
   return std::move(rig).value();
 }

@@ -1,6 +1,8 @@
 // The safety layer between every controller and every stimulator: garbage never reaches
-// the device outside its limits, the rise ramp holds, and the emergency stop, stale crank
-// data, a stalled crank and a lost device stop it and latch until reset. Latencies are
+// the device outside its limits (current, width, frequency, charge per pulse), the rise
+// ramp holds, and the emergency stop, stale crank data, a stalled crank, a lost device and
+// a device's own fault stop it and latch until reset. The limits come from the rider's
+// settings (limitsFromSettings) and can only be lower than the device's range. Latencies are
 // measured in simulated time (asserted) and wall-clock time (printed only).
 #include <gtest/gtest.h>
 
@@ -49,12 +51,18 @@ class FakeSensor final : public session::CrankSensor {
 
 // A device that checks every command it receives against the limits and the ramp, and
 // records when it was stopped (session clock and wall clock). Thread-safe, like a driver.
-class RecordingDevice final : public session::Stimulator {
+class RecordingDevice final : public fes::devices::StimulatorDevice {
  public:
   RecordingDevice(const SafetyLimits& limits, const session::SessionClock& clock)
       : limits_(limits), clock_(clock) {}
 
-  bool send(const session::StimulationCommand& c) override {
+  std::string describe() const override { return "recording device"; }
+  std::string deviceFault() const override {
+    std::lock_guard lock(mutex_);
+    return fault;
+  }
+
+  bool apply(const session::StimulationCommand& c) override {
     std::lock_guard lock(mutex_);
     ++sends;
     const double now = clock_.now_s();
@@ -70,6 +78,10 @@ class RecordingDevice final : public session::Stimulator {
       }
       if (!(p.pulse_width_us >= 0.0 && p.pulse_width_us <= limits_.max_pulse_width_us)) {
         violation("pulse width " + std::to_string(p.pulse_width_us));
+      }
+      if (!(p.current_mA * p.pulse_width_us / 1000.0 <=
+            limits_.max_charge_per_pulse_uC * (1.0 + 1e-12))) {
+        violation("charge " + std::to_string(p.current_mA * p.pulse_width_us / 1000.0) + " uC");
       }
       const double allowed =
           state_.channels[ch].current_mA + limits_.max_current_rise_mA_per_s * (now - since_s_);
@@ -106,6 +118,7 @@ class RecordingDevice final : public session::Stimulator {
   }
 
   bool accept = true;
+  std::string fault;                                 // what deviceFault() reports (under the mutex)
   std::atomic<bool> stopped_by_other_thread{false};  // set by the test's e-stop thread
   long sends = 0, stops = 0, violations = 0, resumed_after_stop = 0;
   std::string first_violation;
@@ -119,7 +132,7 @@ class RecordingDevice final : public session::Stimulator {
   }
   SafetyLimits limits_;
   const session::SessionClock& clock_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   session::StimulationCommand state_{};
   double since_s_ = 0.0;
 };
@@ -423,6 +436,107 @@ TEST(SafetyLayer, InvalidLimitsAreRefusedWithTheFieldNamed) {
   EXPECT_EQ(fes::devices::validateSafetyLimits({}), "");
 }
 
+// The charge limit keeps the pulse width and scales the current down.
+TEST(SafetyLayer, ChargePerPulseScalesTheCurrentDown) {
+  SafetyLimits limits;
+  limits.max_charge_per_pulse_uC = 20.0;
+  Bench bench(limits);
+  bench.advance(10.0);
+  session::StimulationCommand c = uniform(100.0, 400.0);  // 40 uC
+  c.channels[1] = {40.0, 400.0};                          // 16 uC: untouched
+  c.channels[2] = {127.0, 500.0};                         // 63.5 uC -> 40 mA
+  ASSERT_TRUE(bench.layer->send(c));
+  const auto& s = bench.layer->lastSent();
+  EXPECT_DOUBLE_EQ(s.channels[0].current_mA, 50.0);
+  EXPECT_EQ(s.channels[0].pulse_width_us, 400.0);
+  EXPECT_EQ(s.channels[1], (session::ChannelPulse{40.0, 400.0}));
+  EXPECT_DOUBLE_EQ(s.channels[2].current_mA, 40.0);
+  EXPECT_EQ(s.channels[2].pulse_width_us, 500.0);
+  EXPECT_EQ(bench.device->violations, 0) << bench.device->first_violation;
+}
+
+TEST(SafetyLayer, DeviceFaultStopsAndLatchesWithItsText) {
+  Bench bench;
+  ASSERT_TRUE(bench.layer->send(uniform(20.0)));
+  bench.advance(kUpdate_s);
+  ASSERT_TRUE(bench.layer->send(uniform(40.0)));
+  ASSERT_GT(bench.device->state().channels[0].current_mA, 0.0);
+  bench.device->fault = "electrode off (channel 1)";
+  const long sends = bench.device->sends;
+  bench.advance(kUpdate_s);
+  EXPECT_FALSE(bench.layer->send(uniform(40.0)));
+  EXPECT_EQ(bench.device->sends, sends);  // polled before forwarding
+  EXPECT_EQ(bench.layer->fault(), SafetyFault::device_fault);
+  EXPECT_EQ(bench.layer->stopReason(), "device fault: electrode off (channel 1)");
+  EXPECT_TRUE(bench.device->last_event_was_stop);
+  EXPECT_EQ(bench.device->state().channels, session::StimulationCommand{}.channels);
+  // the device's fault clears, the latch holds until reset; check() polls it as well
+  bench.device->fault.clear();
+  EXPECT_FALSE(bench.layer->send(uniform(40.0)));
+  bench.layer->reset();
+  EXPECT_EQ(bench.layer->stopReason(), "");
+  bench.advance(kUpdate_s);
+  EXPECT_TRUE(bench.layer->check());
+  bench.device->fault = "stimulator's own stop button";
+  EXPECT_FALSE(bench.layer->check());
+  EXPECT_EQ(bench.layer->stopReason(), "device fault: stimulator's own stop button");
+}
+
+TEST(SafetyLimits, FromTheRidersSettings) {
+  session::StimulationSettings settings;
+  settings.max_current_mA = {60, 45, 0, 70, 50, 30};
+  settings.pulse_width_us = 250.0;
+  settings.frequency_Hz = 35.0;
+  const auto limits = fes::devices::limitsFromSettings(settings, "rig.json");
+  ASSERT_TRUE(limits) << limits.error();
+  EXPECT_EQ(limits->max_current_mA, settings.max_current_mA);
+  EXPECT_EQ(limits->max_pulse_width_us, 250.0);
+  EXPECT_EQ(limits->min_frequency_Hz, 10.0);
+  EXPECT_EQ(limits->max_frequency_Hz, 35.0);
+  EXPECT_DOUBLE_EQ(limits->max_charge_per_pulse_uC, 70.0 * 250.0 / 1000.0);  // 17.5 uC
+  EXPECT_EQ(limits->stale_sensor_timeout_s, SafetyLimits{}.stale_sensor_timeout_s);
+  EXPECT_EQ(fes::devices::checkSettingsWithinLimits(settings, limits.value(), "rig.json"), "");
+  // a frequency below the default window's lower end moves it down
+  settings.frequency_Hz = 8.0;
+  EXPECT_EQ(fes::devices::limitsFromSettings(settings, "rig.json")->min_frequency_Hz, 8.0);
+  // half the charge the device maxima would let through: the finding this closes
+  const auto defaults = fes::devices::limitsFromSettings({}, "defaults").value();
+  EXPECT_DOUBLE_EQ(defaults.max_charge_per_pulse_uC, 30.0);
+  EXPECT_LT(defaults.max_charge_per_pulse_uC, 0.5 * fes::devices::kDeviceMaxChargePerPulse_uC);
+  // settings beyond the device are refused, naming the field and the range
+  settings.max_current_mA[3] = 140.0;
+  const auto refused = fes::devices::limitsFromSettings(settings, "rig.json");
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error(),
+            "rig.json: max_current_mA[left quadriceps] = 140 is outside the allowed range [0, "
+            "127] mA (the stimulator's range)");
+  settings.max_current_mA[3] = 70.0;
+  settings.pulse_width_us = std::nan("");
+  EXPECT_NE(fes::devices::limitsFromSettings(settings, "rig.json").error().find("pulse_width_us"),
+            std::string::npos);
+  settings.pulse_width_us = 250.0;
+  settings.frequency_Hz = 150.0;
+  EXPECT_NE(fes::devices::limitsFromSettings(settings, "rig.json")
+                .error()
+                .find("frequency_Hz = 150 is outside the allowed range [1, 100]"),
+            std::string::npos);
+  // settings above given limits are named with the limit
+  session::StimulationSettings stronger;
+  stronger.max_current_mA[0] = 110.0;
+  EXPECT_EQ(fes::devices::checkSettingsWithinLimits(stronger, defaults, "run"),
+            "run: max_current_mA[right quadriceps] = 110 mA exceeds the safety limit 100 mA");
+  // limits can only be lowered below the device's range
+  SafetyLimits above;
+  above.max_charge_per_pulse_uC = 70.0;
+  EXPECT_EQ(fes::devices::validateSafetyLimits(above),
+            "safety limits: max_charge_per_pulse_uC = 70 is outside the allowed range [0, 63.5] "
+            "uC");
+  above = {};
+  above.max_pulse_width_us = 600.0;
+  EXPECT_NE(fes::devices::validateSafetyLimits(above).find("max_pulse_width_us = 600"),
+            std::string::npos);
+}
+
 // --- with the virtual cyclist --------------------------------------------------------
 
 fes::Setup defaultSetup() { return fes::testing::shippedDefaultSetup(); }
@@ -432,7 +546,10 @@ fes::Pattern defaultPattern() { return fes::testing::shippedDefaultPattern(); }
 struct Rig {
   std::unique_ptr<fes::devices::VirtualCyclist> rider;
   std::unique_ptr<SafetyLayer> layer;
-  explicit Rig(const fes::devices::RiderTruth& truth, const SafetyLimits& limits = {}) {
+  // by default the limits of the settings the rides use (commandFor({}): 100 mA, 300 us)
+  explicit Rig(const fes::devices::RiderTruth& truth,
+               const SafetyLimits& limits =
+                   fes::devices::limitsFromSettings({}, "default settings").value()) {
     auto c = fes::devices::VirtualCyclist::create(defaultSetup(), truth);
     EXPECT_TRUE(c) << c.error();
     rider = std::move(c).value();

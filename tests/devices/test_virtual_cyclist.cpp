@@ -62,7 +62,7 @@ struct Ride {
 
 // A pattern controller that sees only the ports: every 25 ms read the sensor, send the
 // pattern's intensities at the measured angle, wait for the next update.
-Ride ridePattern(VirtualCyclist& rider, session::Stimulator& stimulator,
+Ride ridePattern(VirtualCyclist& rider, fes::devices::StimulatorDevice& stimulator,
                  const fes::Pattern& pattern, double seconds,
                  const session::StimulationSettings& settings = {}) {
   Ride ride;
@@ -76,7 +76,7 @@ Ride ridePattern(VirtualCyclist& rider, session::Stimulator& stimulator,
         left[g] = pattern.leftIntensity(static_cast<fes::MuscleGroup>(g), theta);
       }
     }
-    stimulator.send(session::commandFor(settings, right, left));
+    stimulator.apply(session::commandFor(settings, right, left));
     rider.waitUntil(static_cast<double>(k + 1) * kUpdate_s);
     ride.time_s.push_back(rider.now_s());
     ride.true_rpm.push_back(rider.trueCadenceRpm());
@@ -167,7 +167,7 @@ TEST(VirtualCyclist, FatigueFollowsTheRienerVeltinkClosedForm) {
   command.channels[channel] = {60.0, 300.0};  // 18 uC
   const double a = smoothstepRecruitment(truth.recruitment[channel].threshold_uC,
                                          truth.recruitment[channel].saturation_uC, 18.0);
-  ASSERT_TRUE(rider->device().send(command));
+  ASSERT_TRUE(rider->device().apply(command));
   double worst = 0.0;
   for (const double t : {0.5, 1.0, 5.0, 12.5, 20.0}) {
     rider->waitUntil(t);
@@ -186,7 +186,7 @@ TEST(VirtualCyclist, FatigueFollowsTheRienerVeltinkClosedForm) {
               mu_off, worst);
   EXPECT_LT(mu_off, 0.9);
   // stimulation off: recovery (a = 0) during the session
-  ASSERT_TRUE(rider->device().send(session::StimulationCommand{}));
+  ASSERT_TRUE(rider->device().apply(session::StimulationCommand{}));
   rider->waitUntil(30.0);
   const double recovered = closedFormFitness(truth.fatigue, mu_off, 0.0, rider->now_s() - t_off);
   EXPECT_NEAR(rider->fitness(channel), recovered, 1e-9);
@@ -479,7 +479,7 @@ TEST(VirtualCyclist, CommandsReachTheMuscleAfterTheTransportDelay) {
   on.channels[0] = {100.0, 300.0};
   rider->waitUntil(0.1);
   const double sent_at = rider->now_s();
-  ASSERT_TRUE(rider->device().send(on));
+  ASSERT_TRUE(rider->device().apply(on));
   const double h = rider->physicsStep_s();
   double arrived_at = -1.0;
   while (rider->now_s() < 0.3) {
@@ -524,7 +524,7 @@ TEST(VirtualCyclist, StopAllZeroesTheOutputAtOnceFromAnyThread) {
   auto rider = cyclistFor(fes::devices::typicalRider());
   session::StimulationCommand on;
   on.channels[1] = {80.0, 300.0};
-  ASSERT_TRUE(rider->device().send(on));
+  ASSERT_TRUE(rider->device().apply(on));
   rider->waitUntil(0.2);
   ASSERT_EQ(rider->appliedCommand(), on);
   const double t = rider->now_s();
@@ -534,12 +534,12 @@ TEST(VirtualCyclist, StopAllZeroesTheOutputAtOnceFromAnyThread) {
   rider->waitUntil(0.3);
   EXPECT_EQ(rider->appliedIntensity(1), 0.0);
   // a command still in flight when the stop came is discarded
-  ASSERT_TRUE(rider->device().send(on));
+  ASSERT_TRUE(rider->device().apply(on));
   rider->device().stopAll();
   rider->waitUntil(0.5);
   EXPECT_EQ(rider->appliedIntensity(1), 0.0);
   // from another thread while the session thread simulates
-  ASSERT_TRUE(rider->device().send(on));
+  ASSERT_TRUE(rider->device().apply(on));
   std::thread stopper([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
     rider->device().stopAll();
@@ -560,18 +560,17 @@ TEST(VirtualCyclist, InjectedFailures) {
   double last_reading_s = -1.0;
   bool sent_after_loss = false;
   while (rider->now_s() < 2.0 - 1e-9) {
-    EXPECT_TRUE(rider->device().send(on)) << rider->now_s();
+    EXPECT_TRUE(rider->device().apply(on)) << rider->now_s();
     rider->waitUntil(rider->now_s() + kUpdate_s);
     if (const auto r = rider->latest()) last_reading_s = r->time_s;
   }
   EXPECT_LT(last_reading_s, 1.0);  // stale from 1 s: nothing newer arrives
   EXPECT_GT(last_reading_s, 1.0 - 0.05);
-  sent_after_loss = rider->device().send(on);
+  sent_after_loss = rider->device().apply(on);
   EXPECT_FALSE(sent_after_loss);
-  EXPECT_EQ(rider->device().stopReason(), "lost device (link lost)");
   rider->waitUntil(rider->now_s() + rider->physicsStep_s());
-  EXPECT_EQ(rider->appliedIntensity(0), 0.0);  // the stimulator's own watchdog stopped
-  EXPECT_EQ(rider->device().lastApplied(), rider->appliedCommand());
+  EXPECT_EQ(rider->appliedIntensity(0), 0.0);    // the stimulator's own watchdog stopped
+  EXPECT_EQ(rider->device().deviceFault(), "");  // a lost link refuses, it reports nothing
   // the stall: ride with the raw device from a new session, jam at 3 s
   rider->clearFailures();
   rider->injectCrankStall(3.0);
@@ -592,5 +591,18 @@ TEST(VirtualCyclist, InjectedFailures) {
   rider->clearFailures();
   rider->startSession(0.0);
   EXPECT_GT(ridePattern(*rider, rider->device(), pattern, 5.0).meanRpm(3.0, 5.0), 20.0);
+  // the stimulator's own fault: reported from its time on, and its pulses stop
+  rider->startSession(0.0);
+  rider->injectDeviceFault(1.0, "electrode off");
+  ASSERT_TRUE(rider->device().apply(on));
+  rider->waitUntil(0.5);
+  EXPECT_EQ(rider->device().deviceFault(), "");
+  EXPECT_GT(rider->appliedIntensity(0), 0.0);
+  rider->waitUntil(1.0);
+  EXPECT_EQ(rider->device().deviceFault(), "electrode off");
+  rider->waitUntil(1.0 + rider->physicsStep_s());
+  EXPECT_EQ(rider->appliedIntensity(0), 0.0);
+  rider->clearFailures();
+  EXPECT_EQ(rider->device().deviceFault(), "");
 }
 }  // namespace

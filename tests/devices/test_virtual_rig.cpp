@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include "../support/shipped_resources.h"
 #include "session/session_runner.h"
@@ -14,6 +15,11 @@ namespace {
 
 fes::Pattern defaultPattern() { return fes::testing::shippedDefaultPattern(); }
 
+// a rig on the default settings, with their limits (as --headless builds it)
+Result<std::unique_ptr<VirtualRig>> makeRig(const std::string& spec) {
+  return VirtualRig::create(fes::Setup{}, spec, {}, limitsFromSettings({}, "settings").value());
+}
+
 double meanAfter(const session::Recording& r, double from_s) {
   double sum = 0.0;
   int n = 0;
@@ -24,16 +30,18 @@ double meanAfter(const session::Recording& r, double from_s) {
 }
 
 TEST(VirtualRig, EverySessionStimulatesThroughTheSafetyLayer) {
-  auto rig = VirtualRig::create(fes::Setup{}, "typical", {});
+  auto rig = makeRig("typical");
   ASSERT_TRUE(rig) << rig.error();
   session::RigPorts ports = rig.value()->ports();
   EXPECT_EQ(ports.stimulator, static_cast<session::Stimulator*>(&rig.value()->safety()));
-  EXPECT_NE(ports.stimulator, &rig.value()->cyclist().device());
+  // the raw device is no session::Stimulator: it cannot be handed to a session at all
+  static_assert(!std::is_convertible_v<StimulatorDevice*, session::Stimulator*>);
+  static_assert(std::is_same_v<decltype(rig.value()->cyclist().device()), StimulatorDevice&>);
   EXPECT_NE(rig.value()->describe().find("typical"), std::string::npos);
 }
 
 TEST(VirtualRig, ModelRiderRidesLikeTheModelUpToTheSafetyRamp) {
-  auto rig = VirtualRig::create(fes::Setup{}, "model", {});
+  auto rig = makeRig("model");
   ASSERT_TRUE(rig) << rig.error();
   rig.value()->prepareSession(0.0);
   session::RigPorts ports = rig.value()->ports();
@@ -47,7 +55,7 @@ TEST(VirtualRig, ModelRiderRidesLikeTheModelUpToTheSafetyRamp) {
 }
 
 TEST(VirtualRig, StallEndsOnlyThatSessionButEmergencyStopEndsTheMethod) {
-  auto made = VirtualRig::create(fes::Setup{}, "typical", {});
+  auto made = makeRig("typical");
   ASSERT_TRUE(made) << made.error();
   VirtualRig& rig = *made.value();
   rig.prepareSession(90.0);
@@ -68,7 +76,7 @@ TEST(VirtualRig, StallEndsOnlyThatSessionButEmergencyStopEndsTheMethod) {
 }
 
 TEST(VirtualRig, EmergencyStopDuringTheRestHoldsThroughTheNextSession) {
-  auto made = VirtualRig::create(fes::Setup{}, "typical", {});
+  auto made = makeRig("typical");
   ASSERT_TRUE(made) << made.error();
   VirtualRig& rig = *made.value();
   rig.rest(60.0);
@@ -86,7 +94,7 @@ TEST(VirtualRig, EmergencyStopDuringTheRestHoldsThroughTheNextSession) {
 }
 
 TEST(VirtualRig, LostDeviceCannotBeCleared) {
-  auto made = VirtualRig::create(fes::Setup{}, "typical", {});
+  auto made = makeRig("typical");
   ASSERT_TRUE(made) << made.error();
   VirtualRig& rig = *made.value();
   rig.prepareSession(0.0);
@@ -100,7 +108,7 @@ TEST(VirtualRig, LostDeviceCannotBeCleared) {
 }
 
 TEST(VirtualRig, RestLetsFatigueRecover) {
-  auto made = VirtualRig::create(fes::Setup{}, "fatigable", {});
+  auto made = makeRig("fatigable");
   ASSERT_TRUE(made) << made.error();
   VirtualRig& rig = *made.value();
   rig.prepareSession(0.0);
@@ -116,8 +124,55 @@ TEST(VirtualRig, RestLetsFatigueRecover) {
               1.0 - (1.0 - tired) * std::exp(-100.0 / t_rec), 1e-9);
 }
 
+TEST(VirtualRig, SettingsAboveTheLimitsAreRefused) {
+  session::StimulationSettings settings;
+  SafetyLimits limits = limitsFromSettings(settings, "settings").value();
+  limits.max_current_mA[1] = 80.0;  // the right hamstrings' limit below the setting
+  auto rig = VirtualRig::create(fes::Setup{}, "typical", settings, limits);
+  ASSERT_FALSE(rig);
+  EXPECT_EQ(rig.error(),
+            "stimulation settings: max_current_mA[right hamstrings] = 100 mA exceeds the safety "
+            "limit 80 mA");
+  limits = limitsFromSettings(settings, "settings").value();
+  limits.max_charge_per_pulse_uC = 25.0;
+  rig = VirtualRig::create(fes::Setup{}, "typical", settings, limits);
+  ASSERT_FALSE(rig);
+  EXPECT_NE(rig.error().find("charge_per_pulse_uC[right quadriceps] = 30 uC exceeds"),
+            std::string::npos)
+      << rig.error();
+  limits = {};
+  limits.max_current_mA[0] = 500.0;  // above the device: invalid limits
+  rig = VirtualRig::create(fes::Setup{}, "typical", settings, limits);
+  ASSERT_FALSE(rig);
+  EXPECT_NE(rig.error().find("[0, 127] mA"), std::string::npos) << rig.error();
+  // the layer holds the limits it was built with
+  auto ok = makeRig("typical");
+  ASSERT_TRUE(ok) << ok.error();
+  EXPECT_DOUBLE_EQ(ok.value()->safety().limits().max_charge_per_pulse_uC, 30.0);
+  EXPECT_EQ(ok.value()->safety().watchdog(), nullptr) << "no wall-clock watchdog on a fast rig";
+}
+
+// The stimulator's own fault ends the session with its text as the recorded cause, and a
+// person must see to it: the method cannot clear it.
+TEST(VirtualRig, DeviceFaultIsRecordedAndCannotBeCleared) {
+  auto made = makeRig("typical");
+  ASSERT_TRUE(made) << made.error();
+  VirtualRig& rig = *made.value();
+  rig.prepareSession(0.0);
+  rig.cyclist().injectDeviceFault(2.0, "electrode off (left quadriceps)");
+  session::RigPorts ports = rig.ports();
+  const auto rec = session::runSession(defaultPattern(), "fault", {}, {}, ports);
+  EXPECT_TRUE(rec.stopped_by_safety);
+  EXPECT_EQ(rec.stop_reason, "device fault: electrode off (left quadriceps)");
+  EXPECT_NEAR(rec.samples.back().time_s, 1.975, 1e-9);
+  for (int c = 0; c < session::kStimulationChannels; ++c) {
+    EXPECT_EQ(rig.cyclist().appliedCommand().channels[c].current_mA, 0.0) << c;
+  }
+  EXPECT_FALSE(rig.clearSafetyStop());
+}
+
 TEST(VirtualRig, UnknownRiderNamesTheAllowedProfiles) {
-  auto rig = VirtualRig::create(fes::Setup{}, "nobody", {});
+  auto rig = makeRig("nobody");
   ASSERT_FALSE(rig);
   EXPECT_NE(rig.error().find("typical"), std::string::npos) << rig.error();
 }

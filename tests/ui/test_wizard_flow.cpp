@@ -46,7 +46,9 @@ pipeline::PipelineResult referenceRun(const Setup& setup, const project::RunSett
   if (!run) qFatal("%s", run.error().c_str());
   if (!project::modelStage(proj, run.value())) qFatal("model stage");
   if (!project::trainingStage(proj, run.value(), {})) qFatal("training stage");
-  auto rig = devices::VirtualRig::create(setup, settings.rig_spec, settings.options.stimulation);
+  auto rig = devices::VirtualRig::create(
+      setup, settings.rig_spec, settings.options.stimulation,
+      devices::limitsFromSettings(settings.options.stimulation, "run settings").value());
   if (!rig) qFatal("%s", rig.error().c_str());
   for (int k = 0; k < 10; ++k) {
     const auto s = project::sessionStage(proj, run.value(), *rig.value(), {});

@@ -465,7 +465,13 @@ void TherapistWindow::rideEdited(bool on_rider, double seconds) {
     const std::string spec = settings->rig_spec;
     work = [options, measured, spec, pattern] {
       RideOutcome out;
-      auto rig = devices::VirtualRig::create(measured, spec, options.stimulation);
+      // the edit's own settings are the layer's limits (never the device's range)
+      auto limits = devices::limitsFromSettings(options.stimulation, "the edited stimulation");
+      if (!limits) {
+        out.error = QString::fromStdString(limits.error());
+        return out;
+      }
+      auto rig = devices::VirtualRig::create(measured, spec, options.stimulation, limits.value());
       if (!rig) {
         out.error = QString::fromStdString(rig.error());
         return out;

@@ -23,6 +23,12 @@ session::RigPorts PacedVirtualRig::ports() {
 
 void PacedVirtualRig::prepareSession(double start_crank_deg) {
   inner_->prepareSession(start_crank_deg);
+  devices::SafetyLayer& layer = inner_->safety();
+  if (real_time_.load()) {
+    if (layer.watchdog() == nullptr) (void)layer.startWatchdog(kRealTimeWatchdog);  // > 0
+  } else {
+    layer.stopWatchdog();
+  }
   clock_.restart();
 }
 

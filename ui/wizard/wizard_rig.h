@@ -35,9 +35,16 @@ class WizardRig : public session::SessionRig {
 // The virtual cyclist behind its safety layer, with a session clock that waits for the
 // wall clock when real time is on: waitUntil(t) simulates up to t, then sleeps until t
 // seconds of wall time have passed since prepareSession(). Switching real time on or off
-// takes effect at the next step. Everything else forwards to devices::VirtualRig.
+// takes effect at the next step. A session that starts in real time runs with the
+// layer's wall-clock watchdog (kRealTimeWatchdog), as a real rig does; one that starts
+// as fast as possible runs without (its simulated time freezes with the controller).
+// Everything else forwards to devices::VirtualRig.
 class PacedVirtualRig final : public WizardRig {
  public:
+  // 10 stimulator updates of 25 ms without a command while stimulating: the controller
+  // is frozen. Well above a loaded machine's scheduling jitter on a paced 25-ms loop.
+  static constexpr std::chrono::milliseconds kRealTimeWatchdog{250};
+
   static Result<std::unique_ptr<PacedVirtualRig>> create(
       const Setup& measured, const std::string& spec, const session::StimulationSettings& settings,
       const devices::SafetyLimits& limits);

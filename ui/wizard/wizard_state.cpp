@@ -162,14 +162,23 @@ QString WizardState::riderName() const {
 }
 
 devices::SafetyLimits WizardState::limitsFor(const RigChoice& choice) {
-  devices::SafetyLimits limits;
-  for (size_t k = 0; k < limits.max_current_mA.size(); ++k) {
-    limits.max_current_mA[k] =
-        std::min(limits.max_current_mA[k], choice.stimulation.max_current_mA[k]);
+  // the rider's configured stimulation is the limit; settings beyond the device's range
+  // (the Rig page cannot produce them) are first brought into it, so the limits are never
+  // above the device nor above the settings
+  session::StimulationSettings within = choice.stimulation;
+  const devices::SafetyLimits device;
+  for (size_t k = 0; k < within.max_current_mA.size(); ++k) {
+    within.max_current_mA[k] = std::clamp(within.max_current_mA[k], 0.0, device.max_current_mA[k]);
   }
-  limits.max_pulse_width_us =
-      std::min(limits.max_pulse_width_us, choice.stimulation.pulse_width_us);
-  return limits;
+  within.pulse_width_us = std::clamp(within.pulse_width_us, 0.0, device.max_pulse_width_us);
+  within.frequency_Hz =
+      std::clamp(within.frequency_Hz, device.min_frequency_Hz, devices::kDeviceMaxFrequency_Hz);
+  auto limits = devices::limitsFromSettings(within, "rig settings");
+  if (limits) return limits.value();
+  devices::SafetyLimits nothing;  // unreadable settings (NaN): no stimulation at all
+  nothing.max_current_mA.fill(0.0);
+  nothing.max_charge_per_pulse_uC = 0.0;
+  return nothing;
 }
 
 std::shared_ptr<WizardRig> WizardState::buildRig(const RigChoice& choice, QString* error) const {
