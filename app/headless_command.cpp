@@ -1,20 +1,26 @@
 #include "headless_command.h"
 
 #include <QCommandLineParser>
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <optional>
+#include <sstream>
+#include <thread>
 #include <vector>
 
 #include "cli_input.h"
 #include "emg/emg_pattern.h"
 #include "emg/emg_recording.h"
 #include "exit_codes.h"
+#include "headless_rig.h"
+#include "interrupt_stop.h"
 #include "pattern_text.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/pipeline_output.h"
@@ -26,6 +32,7 @@
 #include "project/stages.h"
 #include "project/test_kill_hook.h"
 #include "resource_paths.h"
+#include "session/recording_csv.h"
 #include "virtual_rig/virtual_rig.h"
 
 namespace fes::app {
@@ -153,11 +160,53 @@ OpenResult openHeadlessRun(const std::string& out_dir, const Setup& setup,
   return chosen;
 }
 
+// What the stage in progress has ridden so far, sample by sample, with the stimulation
+// the safety layer forwarded: kept in DIR/interrupted/ when a signal interrupts the stage
+// (a cancelled stage commits nothing to the project, so the next run rides it again).
+struct RideSoFar {
+  project::NextStage stage;
+  session::Recording recording;
+};
+
+// A TEST HOOK, not part of the method: FESCYCLE_TEST_WAIT_AT=session:<k>:<sample> makes the
+// session thread, at that sample (1-based) of session k, say so on stderr and wait (up to
+// 60 s) while stimulating for the cancellation a signal brings, so a test can send SIGINT /
+// SIGTERM from outside at a known point of a session (the fast virtual rig rides a session
+// in a fraction of a second). Unset or unparseable: no hook.
+struct TestWaitHook {
+  int session = 0, sample = 0;
+  TestWaitHook() {
+    const char* value = std::getenv("FESCYCLE_TEST_WAIT_AT");
+    if (value == nullptr || std::sscanf(value, "session:%d:%d", &session, &sample) != 2 ||
+        session <= 0 || sample <= 0) {
+      session = sample = 0;
+    }
+  }
+  void wait(const project::NextStage& stage, std::size_t samples,
+            const std::atomic<bool>* cancel) const {
+    if (stage.stage != project::StageId::session || stage.session_ordinal != session ||
+        samples != static_cast<std::size_t>(sample)) {
+      return;
+    }
+    std::fprintf(stderr, "\nfescycle: FESCYCLE_TEST_WAIT_AT: waiting at session %d sample %d\n",
+                 session, sample);
+    std::fflush(stderr);
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!cancel->load() && std::chrono::steady_clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+};
+
 // Runs every remaining stage of the run, each with a progress bar; returns the model
-// build time (for the report).
-Result<double> runStages(project::RiderProject& p, store::RowId run, session::SessionRig& rig) {
+// build time (for the report). Stops after the stage in progress when *cancel is set.
+Result<double> runStages(project::RiderProject& p, store::RowId run, session::SessionRig& rig,
+                         const std::atomic<bool>* cancel, devices::SafetyLayer& layer,
+                         const session::StimulationSettings& stimulation, RideSoFar* so_far) {
   project::TestKillHook kill_hook;
+  const TestWaitHook wait_hook;
   for (;;) {
+    if (cancel->load()) return Error{"interrupted"};
     auto next = project::nextStage(p, run);
     if (!next) return Error{next.error()};
     if (next->stage == project::StageId::done) break;
@@ -165,6 +214,26 @@ Result<double> runStages(project::RiderProject& p, store::RowId run, session::Se
     ProgressBar bar(name);
     const auto t0 = std::chrono::steady_clock::now();
     project::StageContext context;
+    context.cancel = cancel;
+    so_far->stage = next.value();
+    so_far->recording = {};
+    so_far->recording.session = name;
+    // on the session thread, right after each update's send: what the layer forwarded
+    context.ride = [so_far, &layer, &stimulation, &wait_hook, cancel](
+                       double time_s, double cadence_rpm, double crank_angle_deg) {
+      session::RecordingSample s;
+      s.time_s = time_s;
+      s.cadence_rpm = cadence_rpm;
+      s.crank_angle_deg = crank_angle_deg;
+      const session::StimulationCommand& sent = layer.lastSent();
+      for (int g = 0; g < kMuscleGroupCount; ++g) {
+        s.stimulation_right[static_cast<size_t>(g)] = session::intensityOf(stimulation, sent, g);
+        s.stimulation_left[static_cast<size_t>(g)] =
+            session::intensityOf(stimulation, sent, kMuscleGroupCount + g);
+      }
+      so_far->recording.samples.push_back(s);
+      wait_hook.wait(so_far->stage, so_far->recording.samples.size(), cancel);
+    };
     context.progress = [&](double fraction, const std::string& message) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -172,6 +241,10 @@ Result<double> runStages(project::RiderProject& p, store::RowId run, session::Se
     };
     kill_hook.arm(&context, next.value());
     const auto outcome = project::runNextStage(p, run, rig, context);
+    if (cancel->load()) {
+      bar.finish("interrupted");
+      return Error{"interrupted"};
+    }
     if (!outcome) {
       bar.finish("failed");
       return Error{outcome.error()};
@@ -229,6 +302,83 @@ Result<bool> noteApprovedBase(const project::RiderProject& p, store::RowId run,
   return true;
 }
 
+// A signal ended the run: the stimulation was stopped first (on the signal), the stage in
+// progress committed nothing (its partial ride is kept in DIR/interrupted/, with its stop
+// cause and the command the stimulator was left with); the completed stages stay in the
+// project and the same command continues from the interrupted stage.
+int reportInterruption(const InterruptStop& interrupt, const RideSoFar& so_far,
+                       const devices::SafetyLayer& layer, const std::string& out_dir,
+                       const project::NextStage& next) {
+  namespace fs = std::filesystem;
+  const int signal = interrupt.signal();
+  const auto stopped_at = interrupt.stoppedAt();
+  const double stop_ms =
+      std::chrono::duration<double, std::milli>(stopped_at - interrupt.receivedAt()).count();
+  const session::StimulationCommand& last = layer.lastSent();
+  double max_current_mA = 0.0;
+  for (const auto& p : last.channels) max_current_mA = std::max(max_current_mA, p.current_mA);
+  const std::string stage = stageText(next);
+  const bool rode = !so_far.recording.samples.empty() && so_far.stage.stage == next.stage &&
+                    so_far.stage.session_ordinal == next.session_ordinal;
+  std::string kept = "nothing of it stored";
+  if (rode) {
+    session::Recording rec = so_far.recording;
+    rec.stopped_by_safety = true;
+    rec.stop_reason = layer.stopReason();
+    std::string base = stage;
+    std::replace(base.begin(), base.end(), ' ', '_');
+    const fs::path dir = fs::path(out_dir) / "interrupted";
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    nlohmann::ordered_json meta;
+    meta["format"] = "fescycle.interrupted-ride/1";
+    meta["stage"] = stage;
+    meta["signal"] = signalName(signal);
+    meta["stop_reason"] = rec.stop_reason;
+    meta["samples"] = rec.samples.size();
+    meta["last_sample_s"] = rec.samples.back().time_s;
+    meta["stop_after_signal_ms"] = stop_ms;
+    nlohmann::ordered_json channels = nlohmann::ordered_json::array();
+    for (const auto& p : last.channels) {
+      channels.push_back({{"current_mA", p.current_mA}, {"pulse_width_us", p.pulse_width_us}});
+    }
+    meta["command_after_stop"] = channels;
+    meta["committed_to_project"] = false;
+    // each file written whole, then renamed into place
+    const auto write = [](const fs::path& path, const std::string& text) {
+      const fs::path tmp = path.string() + ".tmp";
+      {
+        std::ofstream out(tmp, std::ios::trunc);
+        out << text;
+        if (!out) return false;
+      }
+      std::error_code rename_ec;
+      fs::rename(tmp, path, rename_ec);
+      return !rename_ec;
+    };
+    if (write(dir / (base + ".csv"), session::toCsv(rec)) &&
+        write(dir / (base + ".json"), meta.dump(2) + "\n")) {
+      kept = std::to_string(rec.samples.size()) + " samples to " +
+             std::to_string(rec.samples.back().time_s).substr(0, 5) + " s kept in " +
+             (dir / (base + ".csv")).string() + " (not in the project)";
+    } else {
+      kept = "its samples could not be written to " + dir.string();
+    }
+  }
+  std::cerr << "fescycle: " << signalName(signal) << ": all channels stopped "
+            << std::to_string(stop_ms).substr(0, 5) << " ms after the signal (largest current now "
+            << max_current_mA << " mA; " << layer.stopReason() << "); " << stage << " interrupted, "
+            << kept
+            << "; completed stages are in the project: run the same command to continue from "
+            << stage << "\n";
+  const double exit_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - stopped_at)
+          .count();
+  std::cerr << "fescycle: exiting " << std::to_string(exit_ms).substr(0, 5)
+            << " ms after the stop\n";
+  return exitCodeFor(signal);
+}
+
 }  // namespace
 
 int runHeadlessCommand(const QStringList& arguments) {
@@ -253,9 +403,19 @@ int runHeadlessCommand(const QStringList& arguments) {
                                    "EMG recording (fescycle emg format): its pattern is "
                                    "evaluated beside the others.",
                                    "FILE.csv");
+  const QCommandLineOption devices_opt(
+      "devices",
+      "The rig: virtual (the in-process virtual cyclist) or dds (the bike and stimulator on "
+      "the DDS device bus, e.g. fescycle-bike-sim; --cyclist is then the bike's).",
+      "virtual|dds", "virtual");
+  const QCommandLineOption domain_opt("domain", "DDS domain id, 0-232 (--devices dds).", "N", "0");
+  const QCommandLineOption dds_profile_opt(
+      "dds-profile", "Fast DDS XML profile (--devices dds; default resources/dds/loopback.xml).",
+      "FILE");
   const PipelineCliOptions method;
   parser.addOptions({headless_opt, setup_opt, muscles_opt, seed_opt, cyclist_opt, out_opt,
-                     evaluation_opt, svg_only_opt, emg_opt});
+                     evaluation_opt, svg_only_opt, emg_opt, devices_opt, domain_opt,
+                     dds_profile_opt});
   parser.addOptions(method.all());
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
 
@@ -287,11 +447,37 @@ int runHeadlessCommand(const QStringList& arguments) {
     return invalid(problem);
   }
   const std::string cyclist = parser.value(cyclist_opt).toStdString();
-  auto rig = devices::VirtualRig::create(setup.value(), cyclist, options.stimulation);
-  if (!rig) return invalid("--cyclist: " + rig.error());
+  // the layer enforces the rider's configured stimulation, not the device's range
+  const auto limits = devices::limitsFromSettings(options.stimulation, "stimulation settings");
+  if (!limits) return invalid(limits.error());
+  const std::string devices_kind = parser.value(devices_opt).toStdString();
+  if (devices_kind != "virtual" && devices_kind != "dds") {
+    return invalid("--devices = '" + devices_kind + "' is not one of virtual, dds");
+  }
+  devices::DdsOptions dds_options;
+  if (devices_kind == "dds") {
+    const auto text = [&](const QCommandLineOption& o) -> std::optional<std::string> {
+      if (!parser.isSet(o)) return std::nullopt;
+      return parser.value(o).toStdString();
+    };
+    if (auto e = devices::parseDdsOptions(text(domain_opt), text(dds_profile_opt), resourcesDir(),
+                                          &dds_options);
+        !e.empty()) {
+      return invalid(e);
+    }
+  }
+  auto rig = devices_kind == "dds"
+                 ? HeadlessRig::dds(dds_options, limits.value())
+                 : HeadlessRig::virtualCyclist(setup.value(), cyclist, options.stimulation,
+                                               limits.value());
+  if (!rig) {
+    const std::string& e = rig.error();
+    return e.rfind("--", 0) == 0 ? invalid(e) : failure(e);
+  }
   project::RunSettings settings;
   settings.options = options;
-  settings.rig_spec = cyclist;
+  // a run on the bus is not continued on the virtual cyclist, nor the other way round
+  settings.rig_spec = devices_kind == "dds" ? "device:dds" : cyclist;
   settings.label = "headless";
 
   // the rider project: DIR/fescycle.db, continued where an earlier command stopped
@@ -312,7 +498,23 @@ int runHeadlessCommand(const QStringList& arguments) {
     std::cerr << "fescycle: " << unused->message << "\n";
   }
 
-  const auto ran = runStages(session.project, session.run, *rig.value());
+  // Ctrl-C / SIGTERM: all channels stop FIRST (the layer's emergency path, on the watcher
+  // thread, without waiting for the session loop), then the stage in progress is cancelled
+  devices::SafetyLayer& layer = rig.value()->safety();
+  std::atomic<bool> cancel{false};
+  RideSoFar so_far;
+  InterruptStop interrupt([&layer, &cancel](int signal) {
+    layer.emergencyStop("interrupted by " + signalName(signal));
+    cancel.store(true);
+  });
+  if (!interrupt.error().empty()) return failure(interrupt.error());
+  const auto ran = runStages(session.project, session.run, *rig.value(), &cancel, layer,
+                             options.stimulation, &so_far);
+  if (interrupt.signal() != 0) {
+    auto next = project::nextStage(session.project, session.run);
+    if (!next) return failure(next.error());
+    return reportInterruption(interrupt, so_far, layer, out_dir, next.value());
+  }
   if (!ran) return failure(ran.error());
 
   // the report files, regenerated from the project
