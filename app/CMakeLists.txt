@@ -3,7 +3,7 @@
 find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
 file(GLOB FES_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(fescycle ${FES_APP_SOURCES})
-target_link_libraries(fescycle PRIVATE fescycle_ui fescycle_devices fescycle_engine fes_warnings Qt6::Core Qt6::Gui
+target_link_libraries(fescycle PRIVATE fescycle_ui fescycle_dds fescycle_devices fescycle_engine fes_warnings Qt6::Core Qt6::Gui
                       Qt6::Widgets Qt6::Svg)
 target_compile_definitions(fescycle PRIVATE FES_VERSION="${PROJECT_VERSION}"
   FES_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")

@@ -1,0 +1,42 @@
+#pragma once
+// The rig `fescycle --headless` runs its sessions on (--devices): the in-process virtual
+// cyclist, or whatever bike and stimulator answer on the DDS device bus. Either way a
+// SessionRig whose stimulator port is the safety layer, reachable as safety().
+#include <memory>
+#include <string>
+
+#include "core/result.h"
+#include "dds/dds_options.h"
+#include "safety/safety_layer.h"
+#include "session/rig_ports.h"
+#include "setup/setup.h"
+
+namespace fes::app {
+
+class HeadlessRig final : public session::SessionRig {
+ public:
+  // `cyclist`: the virtual cyclist's spec (errors start with "--cyclist: ").
+  static Result<std::unique_ptr<HeadlessRig>> virtualCyclist(
+      const Setup& setup, const std::string& cyclist, const session::StimulationSettings& settings,
+      const devices::SafetyLimits& limits);
+  // Waits up to 10 s for a bike and a stimulator on the bus (errors start with "DDS").
+  static Result<std::unique_ptr<HeadlessRig>> dds(const devices::DdsOptions& options,
+                                                  const devices::SafetyLimits& limits);
+
+  session::RigPorts ports() override { return rig_->ports(); }
+  void rest(double seconds) override { rig_->rest(seconds); }
+  void prepareSession(double start_crank_deg) override { rig_->prepareSession(start_crank_deg); }
+  bool clearSafetyStop() override { return rig_->clearSafetyStop(); }
+  std::string describe() const override { return rig_->describe(); }
+  std::optional<std::string> saveState() const override { return rig_->saveState(); }
+  bool restoreState(const std::string& state) override { return rig_->restoreState(state); }
+  devices::SafetyLayer& safety() { return *layer_; }
+
+ private:
+  HeadlessRig(std::unique_ptr<session::SessionRig> rig, devices::SafetyLayer& layer)
+      : rig_(std::move(rig)), layer_(&layer) {}
+  std::unique_ptr<session::SessionRig> rig_;
+  devices::SafetyLayer* layer_;
+};
+
+}  // namespace fes::app
