@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "../support/cli_run.h"
+#include "session/recording_csv.h"
 #include "store/store.h"
 
 namespace {
@@ -46,6 +47,7 @@ Interrupted runAndSignal(const fs::path& out, const std::string& wait_at, int si
   const fs::path io = out.parent_path() / (out.filename().string() + "_io");
   fs::create_directories(io);
   const fs::path err_path = io / "stderr.txt";
+  fs::remove(err_path);  // an earlier run's hook line must not be mistaken for this one's
   std::vector<std::string> args = {FES_BIN};
   args.insert(args.end(), kBudget.begin(), kBudget.end());
   args.insert(args.end(), {"--out", out.string()});
@@ -162,6 +164,7 @@ TEST(HeadlessSignal, StopsFirstKeepsTheDataAndTheRerunCompletes) {
   }
   expectInterruptedRide(out, "session_4", 100, "SIGINT");
   std::vector<fes::store::RowId> before;
+  std::vector<std::string> before_csv;
   {
     fes::store::Store db = openDb(out);
     before = db.sessionIds(1).value();
@@ -169,8 +172,11 @@ TEST(HeadlessSignal, StopsFirstKeepsTheDataAndTheRerunCompletes) {
     for (const auto id : before) {
       const auto s = db.loadSession(id);
       ASSERT_TRUE(s) << s.error();
-      EXPECT_FALSE(s->recording.stopped_by_safety) << s->recording.stop_reason;
-      EXPECT_EQ(s->recording.samples.size(), 401u);
+      // ridden whole (a session may end on its own safety stop, e.g. a crank stall on
+      // this reduced budget), never by the signal
+      EXPECT_EQ(s->recording.stop_reason.find("interrupted"), std::string::npos)
+          << s->recording.stop_reason;
+      before_csv.push_back(fes::session::toCsv(s->recording));
     }
   }
   // the same command once more completes the run, sessions 1-3 untouched
@@ -180,7 +186,11 @@ TEST(HeadlessSignal, StopsFirstKeepsTheDataAndTheRerunCompletes) {
   fes::store::Store db = openDb(out);
   const auto ids = db.sessionIds(1).value();
   ASSERT_EQ(ids.size(), 10u + 2u);  // ten sessions, two evaluations
-  for (size_t k = 0; k < before.size(); ++k) EXPECT_EQ(ids[k], before[k]);
+  for (size_t k = 0; k < before.size(); ++k) {
+    EXPECT_EQ(ids[k], before[k]);
+    EXPECT_EQ(fes::session::toCsv(db.loadSession(ids[k])->recording), before_csv[k])
+        << "session " << k + 1 << " untouched";
+  }
   EXPECT_TRUE(fs::exists(out / "report.json"));
 }
 
