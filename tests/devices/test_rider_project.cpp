@@ -52,8 +52,9 @@ project::RunSettings reducedSettings() {
 }
 
 std::unique_ptr<devices::VirtualRig> newRig() {
-  auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "fatigable", {},
-                                         devices::limitsFromSettings({}, "default settings").value());
+  auto rig =
+      devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "fatigable", {},
+                                  devices::limitsFromSettings({}, "default settings").value());
   EXPECT_TRUE(rig) << rig.error();
   return std::move(rig).value();
 }

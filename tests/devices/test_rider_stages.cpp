@@ -38,8 +38,9 @@ pipeline::PipelineOptions reducedOptions() {
 TEST(RiderStages, SessionRewardUsesFinetuneBetaWhenSetAndBetaOtherwise) {
   const rl::TrainingResult training = untrainedAgentWithShippedPattern();
   for (const std::optional<double> finetune_beta : {std::optional<double>{}, std::optional(0.3)}) {
-    auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "typical", {},
-                                           devices::limitsFromSettings({}, "default settings").value());
+    auto rig =
+        devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "typical", {},
+                                    devices::limitsFromSettings({}, "default settings").value());
     ASSERT_TRUE(rig) << rig.error();
     pipeline::PipelineOptions options = reducedOptions();
     options.finetune_beta = finetune_beta;
@@ -63,8 +64,9 @@ TEST(RiderStages, SessionRewardUsesFinetuneBetaWhenSetAndBetaOtherwise) {
 TEST(RiderStages, BetaOutsideItsRangeIsRefusedBeforeAnySession) {
   const rl::TrainingResult training = untrainedAgentWithShippedPattern();
   for (const double bad : {-0.1, 10.5}) {
-    auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "typical", {},
-                                           devices::limitsFromSettings({}, "default settings").value());
+    auto rig =
+        devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "typical", {},
+                                    devices::limitsFromSettings({}, "default settings").value());
     ASSERT_TRUE(rig) << rig.error();
     pipeline::PipelineOptions options = reducedOptions();
     options.finetune_beta = bad;

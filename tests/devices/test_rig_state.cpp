@@ -17,7 +17,9 @@ namespace {
 using namespace fes;
 
 std::unique_ptr<devices::VirtualRig> newRig(const std::string& spec = "fatigable") {
-  auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), spec, {}, devices::limitsFromSettings({}, "default settings").value());
+  auto rig =
+      devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), spec, {},
+                                  devices::limitsFromSettings({}, "default settings").value());
   EXPECT_TRUE(rig) << rig.error();
   return std::move(rig).value();
 }
