@@ -88,7 +88,8 @@ Result<std::unique_ptr<DdsRig>> DdsRig::create(const DdsOptions& options,
   const auto deadline = std::chrono::steady_clock::now() + discovery_timeout;
   while (true) {
     const DdsDiscovery d = rig->discovery();
-    const bool ready = d.crank_writers_alive > 0 && d.stimulators > 0 &&
+    // the peer's heartbeat too: its role decides whether a rest takes real time
+    const bool ready = d.crank_writers_alive > 0 && d.stimulators > 0 && !d.peer_role.empty() &&
                        rig->stimulator_->deviceFault() != "stimulator not responding";
     if (ready) break;
     if (std::chrono::steady_clock::now() > deadline) {
@@ -96,7 +97,8 @@ Result<std::unique_ptr<DdsRig>> DdsRig::create(const DdsOptions& options,
                    std::to_string(discovery_timeout.count()) + " ms (crank writers " +
                    std::to_string(d.crank_writers_alive) + ", stimulators " +
                    std::to_string(d.stimulators) + ", status " +
-                   (rig->stimulator_->latestStatus() ? "stale" : "none") + ")"};
+                   (rig->stimulator_->latestStatus() ? "stale" : "none") + ", heartbeat " +
+                   (d.peer_role.empty() ? "none" : d.peer_role) + ")"};
     }
     std::this_thread::sleep_for(std::chrono::milliseconds{10});
   }

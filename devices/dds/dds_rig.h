@@ -37,8 +37,9 @@ struct DdsDiscovery {
 
 class DdsRig final : public session::SessionRig {
  public:
-  // Waits up to `discovery_timeout` for a crank writer, a stimulator and its first status;
-  // fails naming what is missing. `limits`: the rider's (limitsFromSettings).
+  // Waits up to `discovery_timeout` for a crank writer, a stimulator, its first status and
+  // a heartbeat of the rig's side; fails naming what is missing. `limits`: the rider's
+  // (limitsFromSettings).
   static Result<std::unique_ptr<DdsRig>> create(const DdsOptions& options,
                                                 const SafetyLimits& limits,
                                                 std::chrono::milliseconds discovery_timeout);
