@@ -4,18 +4,13 @@
 #include <cmath>
 #include <deque>
 #include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <limits>
-#include <mutex>
 #include <random>
 #include <thread>
-#include <vector>
 
 #include "dds/bus_messages.h"
 #include "dds/dds_bus.h"
-#include "dds/latest_sample.h"
+#include "dds/device_endpoint.h"
 #include "device_bus.h"
 #include "safety/command_lapse_watchdog.h"
 #include "virtual_cyclist/virtual_cyclist.h"
@@ -87,71 +82,22 @@ class FaultyCrankLink {
   std::deque<Due> queue_;
 };
 
-class CommandListener final : public dds::DataReaderListener {
- public:
-  void on_data_available(dds::DataReader* reader) override {
-    msg::StimulationCommand command;
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&command, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) latest.store(command, Clock::now());
-    }
-  }
-  void on_liveliness_changed(dds::DataReader*, const dds::LivelinessChangedStatus& s) override {
-    alive_writers.store(s.alive_count, std::memory_order_release);
-  }
-  devices::LatestSample<msg::StimulationCommand> latest;
-  std::atomic<int> alive_writers{0};
-};
-
-// Session control in arrival order; an emergency stop also stops the device right here
-// (an atomic request; the physics honours it at its next step), before the queue is read.
-class ControlListener final : public dds::DataReaderListener {
- public:
-  explicit ControlListener(devices::StimulatorDevice& device) : device_(device) {}
-  void on_data_available(dds::DataReader* reader) override {
-    msg::SessionControl control;
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&control, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      if (control.kind() == msg::SESSION_EMERGENCY_STOP) device_.stopAll();
-      std::lock_guard lock(mutex_);
-      pending_.push_back(control);
-    }
-  }
-  std::vector<msg::SessionControl> drain() {
-    std::lock_guard lock(mutex_);
-    std::vector<msg::SessionControl> out;
-    out.swap(pending_);
-    return out;
-  }
-
- private:
-  devices::StimulatorDevice& device_;
-  std::mutex mutex_;
-  std::vector<msg::SessionControl> pending_;
-};
-
 }  // namespace
 
-// Members in destruction order reversed: the watchdog (its thread) first, then the bus
-// (it detaches the listeners), then the listeners, then the cyclist they stop.
+// Members in destruction order reversed: the watchdog (its thread) first, then the
+// endpoint (it deletes its readers before their listeners), then the bus, then the cyclist
+// the endpoint's e-stop hook stops.
 struct BikeSim::Impl {
   BikeSimOptions options;
   std::unique_ptr<devices::VirtualCyclist> cyclist;
-  CommandListener command_listener;
-  std::unique_ptr<ControlListener> control_listener;
   std::unique_ptr<devices::DdsBus> bus;
+  std::unique_ptr<devices::DeviceEndpoint> endpoint;
   dds::DataWriter* crank_writer = nullptr;
-  dds::DataWriter* status_writer = nullptr;
-  dds::DataWriter* heartbeat_writer = nullptr;
   std::unique_ptr<devices::CommandLapseWatchdog> watchdog;
 
   // simulation thread only
   std::string stop_reason;  // latched until a start: "emergency stop", ...
   std::uint64_t applied_command = 0;
-  std::uint32_t acknowledged_control = 0;
-  std::uint64_t status_sequence = 0;
-  bool controller_seen = false;
 
   void latch(const std::string& reason) {
     cyclist->device().stopAll();
@@ -159,7 +105,7 @@ struct BikeSim::Impl {
   }
   void handle(const msg::SessionControl& control, Clock::time_point now,
               Clock::time_point* session_origin);
-  void publishStatus();
+  devices::DeviceStatusReport report() const;
 };
 
 void BikeSim::Impl::handle(const msg::SessionControl& control, Clock::time_point now,
@@ -189,20 +135,18 @@ void BikeSim::Impl::handle(const msg::SessionControl& control, Clock::time_point
     default:
       return;  // unknown kind: not acknowledged
   }
-  acknowledged_control = control.control_number();
+  endpoint->acknowledgeControl(control.control_number());
 }
 
-void BikeSim::Impl::publishStatus() {
-  msg::StimulatorStatus status;
-  devices::setApplied(status, cyclist->appliedCommand());
+devices::DeviceStatusReport BikeSim::Impl::report() const {
+  devices::DeviceStatusReport r;
+  r.applied = cyclist->appliedCommand();
   const std::string device_fault = cyclist->device().deviceFault();
-  status.stop_reason(!stop_reason.empty() ? stop_reason : device_fault);
-  status.electrode_fault(!device_fault.empty());
-  status.connection_fault(false);
-  status.acknowledged_command(applied_command);
-  status.acknowledged_control(acknowledged_control);
-  status.sequence_number(++status_sequence);
-  status_writer->write(&status);
+  r.stop_reason = !stop_reason.empty() ? stop_reason : device_fault;
+  r.electrode_fault = !device_fault.empty();
+  r.connection_fault = false;
+  r.acknowledged_command = applied_command;
+  return r;
 }
 
 BikeSim::BikeSim(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -215,20 +159,19 @@ Result<std::unique_ptr<BikeSim>> BikeSim::create(const BikeSimOptions& options, 
   auto cyclist = devices::VirtualCyclist::create(setup, truth);
   if (!cyclist) return Error{cyclist.error()};
   impl->cyclist = std::move(cyclist).value();
-  impl->control_listener = std::make_unique<ControlListener>(impl->cyclist->device());
   auto bus = devices::DdsBus::create(options.dds);
   if (!bus) return Error{bus.error()};
   impl->bus = std::move(bus).value();
-  devices::DdsBus& b = *impl->bus;
-  impl->crank_writer = b.createWriter(devices::BusTopic::crank_state);
-  impl->status_writer = b.createWriter(devices::BusTopic::stimulator_status);
-  impl->heartbeat_writer = b.createWriter(devices::BusTopic::heartbeat);
-  const bool readers =
-      b.createReader(devices::BusTopic::stimulation_command, &impl->command_listener) != nullptr &&
-      b.createReader(devices::BusTopic::session_control, impl->control_listener.get()) != nullptr;
-  if (!impl->crank_writer || !impl->status_writer || !impl->heartbeat_writer || !readers) {
-    return Error{"DDS: cannot create the bike's readers and writers"};
-  }
+  devices::StimulatorDevice& device = impl->cyclist->device();
+  auto endpoint =
+      devices::DeviceEndpoint::create(*impl->bus, "bike-sim",
+                                      {.on_command = {},
+                                       // an atomic request; the physics honours it at its next step
+                                       .on_emergency_stop = [&device] { device.stopAll(); }});
+  if (!endpoint) return Error{endpoint.error()};
+  impl->endpoint = std::move(endpoint).value();
+  impl->crank_writer = impl->bus->createWriter(devices::BusTopic::crank_state);
+  if (!impl->crank_writer) return Error{"DDS: cannot create the bike's crank writer"};
   impl->watchdog =
       std::make_unique<devices::CommandLapseWatchdog>(impl->cyclist->device(), kCommandLapse);
   return std::unique_ptr<BikeSim>(new BikeSim(std::move(impl)));
@@ -241,10 +184,7 @@ void BikeSim::run(const std::atomic<bool>& quit) {
   const auto start = Clock::now();
   Clock::time_point session_origin = start;
   Clock::time_point next = start;
-  Clock::time_point next_status = start;
-  Clock::time_point next_beat = start;
   std::uint64_t crank_sequence = 0;
-  std::uint64_t beat_sequence = 0;
   double t = 0.0;
 
   while (!quit.load(std::memory_order_acquire)) {
@@ -256,19 +196,17 @@ void BikeSim::run(const std::atomic<bool>& quit) {
     bool changed = false;
 
     // session control, in order, then the latches, then the newest command
-    for (const msg::SessionControl& control : s.control_listener->drain()) {
+    for (const msg::SessionControl& control : s.endpoint->takeControls()) {
       s.handle(control, now, &session_origin);
       changed = true;
     }
     const std::string before = s.stop_reason;
     if (s.watchdog->tripped()) s.latch("controller commands lapsed");
-    const int alive = s.command_listener.alive_writers.load(std::memory_order_acquire);
-    if (alive > 0) s.controller_seen = true;
-    if (s.controller_seen && alive == 0 && devices::stimulates(cyclist.appliedCommand())) {
+    if (s.endpoint->controllerLost() && devices::stimulates(cyclist.appliedCommand())) {
       s.latch("controller lost");
     }
     changed = changed || s.stop_reason != before;
-    if (const auto command = s.command_listener.latest.load();
+    if (const auto command = s.endpoint->newestCommand();
         command && command->sample.sequence_number() != s.applied_command) {
       s.applied_command = command->sample.sequence_number();
       const session::StimulationCommand pulses = devices::fromMessage(command->sample);
@@ -306,22 +244,12 @@ void BikeSim::run(const std::atomic<bool>& quit) {
       if (s.crank_writer) s.crank_writer->write(&state);
     });
 
-    if (changed || now >= next_status) {
-      s.publishStatus();
-      next_status = now + devices::kStatusPeriod;
-    }
-    if (now >= next_beat) {
-      msg::Heartbeat beat;
-      beat.sender_role("bike-sim");
-      beat.sequence_number(++beat_sequence);
-      s.heartbeat_writer->write(&beat);
-      next_beat = now + devices::kHeartbeatPeriod;
-    }
+    s.endpoint->publishDue(now, changed, [&s] { return s.report(); });
   }
   // leaving the bus: stimulation off first, and said so
   cyclist.device().stopAll();
   cyclist.waitUntil(t + 2.0 * cyclist.physicsStep_s());
-  s.publishStatus();
+  s.endpoint->publishStatus(s.report());
 }
 
 }  // namespace fes::bike_sim

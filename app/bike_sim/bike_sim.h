@@ -3,8 +3,9 @@
 // simulation thread paces the cyclist to the wall clock and publishes its crank state
 // every 5 ms (through the fault injection), applies the newest stimulation command,
 // honours session control and publishes status (20 Hz and at every change) and heartbeat
-// (10 Hz). DDS listeners only store into slots (an emergency stop also stops the device at
-// once: an atomic request the physics honours at its next step). A CommandLapseWatchdog on
+// (10 Hz). DDS listeners (devices/dds/device_endpoint.h) only store into slots (an
+// emergency stop also stops the device at once: an atomic request the physics honours at
+// its next step). A CommandLapseWatchdog on
 // its own thread stops stimulation when the controller's commands lapse for 100 ms.
 #include <atomic>
 #include <memory>
