@@ -46,14 +46,17 @@ std::string validateStimBridgeConfig(const StimBridgeConfig& config) {
   return {};
 }
 
-Result<std::unique_ptr<StimBridgeCore>> StimBridgeCore::create(StimulatorDevice& device,
-                                                               const StimBridgeConfig& config) {
+Result<std::unique_ptr<StimBridgeCore>> StimBridgeCore::create(
+    StimulatorDevice& device, const StimBridgeConfig& config,
+    std::function<void()> clear_device_fault) {
   if (auto m = validateStimBridgeConfig(config); !m.empty()) return Error{m};
-  return std::unique_ptr<StimBridgeCore>(new StimBridgeCore(device, config));
+  return std::unique_ptr<StimBridgeCore>(
+      new StimBridgeCore(device, config, std::move(clear_device_fault)));
 }
 
-StimBridgeCore::StimBridgeCore(StimulatorDevice& device, const StimBridgeConfig& config)
-    : device_(device), config_(config) {
+StimBridgeCore::StimBridgeCore(StimulatorDevice& device, const StimBridgeConfig& config,
+                               std::function<void()> clear_device_fault)
+    : device_(device), config_(config), clear_device_fault_(std::move(clear_device_fault)) {
   watchdog_ = std::make_unique<CommandLapseWatchdog>(
       device_, config_.lapse_timeout,
       [this](const std::string& reason) { stopBy("controller lapse: " + reason); });
@@ -123,6 +126,7 @@ void StimBridgeCore::stopBy(const std::string& reason) {
     if (status_.stop_reason.empty()) status_.stop_reason = reason;
     pending_.reset();
     stimulating_ = false;
+    status_.applied = {};
     ++stops_;
   }
   wake_.notify_all();
@@ -135,7 +139,9 @@ void StimBridgeCore::rearm() {
     status_.stop_reason.clear();
     pending_.reset();
     stimulating_ = false;
+    clear_fault_pending_ = static_cast<bool>(clear_device_fault_);
   }
+  wake_.notify_all();
   watchdog_->rearm();
 }
 
@@ -153,8 +159,16 @@ StimBridgeStatus StimBridgeCore::status() const {
 void StimBridgeCore::run() {
   std::unique_lock lock(mutex_);
   Clock::time_point last_apply = Clock::now();
+  const auto woken = [this] { return quit_ || pending_.has_value() || clear_fault_pending_; };
   while (!quit_) {
     session::StimulationCommand command;
+    if (clear_fault_pending_) {  // before any apply after rearm(): on the apply() thread
+      clear_fault_pending_ = false;
+      lock.unlock();
+      clear_device_fault_();
+      lock.lock();
+      continue;
+    }
     if (pending_) {  // a new command: forward at once
       command = *pending_;
       pending_.reset();
@@ -163,15 +177,15 @@ void StimBridgeCore::run() {
       stimulating_ = stimulates(command);
     } else if (stimulating_) {  // keep the device's update stream going
       const Clock::time_point next = last_apply + config_.update_period;
-      if (wake_.wait_until(lock, next, [this] { return quit_ || pending_.has_value(); })) continue;
+      if (wake_.wait_until(lock, next, woken)) continue;
       if (!stimulating_ || Clock::now() - current_arrived_ > config_.lapse_timeout) {
         // never repeat a command older than the lapse timeout: the watchdog stops it
-        wake_.wait(lock, [this] { return quit_ || pending_.has_value(); });
+        wake_.wait(lock, woken);
         continue;
       }
       command = current_;
     } else {
-      wake_.wait(lock, [this] { return quit_ || pending_.has_value(); });
+      wake_.wait(lock, woken);
       continue;
     }
     const long stops_before = stops_;
@@ -185,7 +199,9 @@ void StimBridgeCore::run() {
       lock.unlock();
       device_.stopAll();
       lock.lock();
-    } else if (!applied) {
+    } else if (applied) {
+      status_.applied = command;
+    } else {
       const std::string fault = device_.deviceFault();
       lock.unlock();
       stopBy("device fault: " + (fault.empty() ? std::string("command refused") : fault));

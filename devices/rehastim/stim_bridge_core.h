@@ -6,7 +6,10 @@
 // controller's commands lapse for longer than lapse_timeout (CommandLapseWatchdog, its own
 // thread, calls the device's stopAll()), when the device fails, or when a command is
 // outside the bridge's limits (refused whole, never clamped: a controller sending such
-// commands is broken). After any such stop nothing is forwarded until rearm().
+// commands is broken), or when told to (stop(): an emergency stop). After any such stop
+// nothing is forwarded until rearm(), which also clears the device's fault (the
+// `clear_device_fault` given to create(), run on the sender thread: the device's apply()
+// thread) so that the fault does not stop the next command again.
 //
 // Threads: onCommand(), rearm(), status() from any thread, never waiting on device I/O (a
 // short mutex; the sender thread does all apply() calls). The sender never repeats a
@@ -15,6 +18,7 @@
 // the lapse, for an apply() that was in flight at the trip.
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -44,6 +48,9 @@ std::string validateStimBridgeConfig(const StimBridgeConfig& config);
 
 struct StimBridgeStatus {
   bool stimulating = false;  // the last forwarded command has a pulse
+  // the command the device took last (all zero after any stop), as commanded: the device
+  // rounds it down to its steps
+  session::StimulationCommand applied{};
   // why the bridge stopped by itself ("controller lapse: ...", "device fault: ...",
   // "command refused: ..."), "" while forwarding
   std::string stop_reason;
@@ -56,26 +63,32 @@ struct StimBridgeStatus {
 class StimBridgeCore {
  public:
   // `device` must outlive the core. Fails on an invalid config.
-  static Result<std::unique_ptr<StimBridgeCore>> create(StimulatorDevice& device,
-                                                        const StimBridgeConfig& config);
+  // `clear_device_fault` (optional): e.g. RehaStimStimulator::clearFault.
+  static Result<std::unique_ptr<StimBridgeCore>> create(
+      StimulatorDevice& device, const StimBridgeConfig& config,
+      std::function<void()> clear_device_fault = {});
   ~StimBridgeCore();  // stops the device, joins the threads
   StimBridgeCore(const StimBridgeCore&) = delete;
   StimBridgeCore& operator=(const StimBridgeCore&) = delete;
 
   void onCommand(const session::StimulationCommand& command);
+  // Stops the device now and latches `reason` (kept if already stopped) until rearm().
+  void stop(const std::string& reason) { stopBy(reason); }
   // Re-admits the controller after a stop by the bridge (the operator's or the session
   // control's decision); the next stimulating command is forwarded again.
   void rearm();
   StimBridgeStatus status() const;
 
  private:
-  StimBridgeCore(StimulatorDevice& device, const StimBridgeConfig& config);
+  StimBridgeCore(StimulatorDevice& device, const StimBridgeConfig& config,
+                 std::function<void()> clear_device_fault);
   void run();
   void stopBy(const std::string& reason);  // under no lock: stops the device, records why
   std::string refusal(const session::StimulationCommand& command) const;
 
   StimulatorDevice& device_;
   const StimBridgeConfig config_;
+  const std::function<void()> clear_device_fault_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::optional<session::StimulationCommand> pending_;  // newest not yet forwarded
@@ -84,6 +97,7 @@ class StimBridgeCore {
   std::chrono::steady_clock::time_point current_arrived_{};
   bool stimulating_ = false;
   bool quit_ = false;
+  bool clear_fault_pending_ = false;  // rearm() asked; the sender clears before its next apply
   long stops_ = 0;  // stopBy() calls: an apply() that overlapped one is stopped again
   StimBridgeStatus status_;
   std::unique_ptr<CommandLapseWatchdog> watchdog_;
