@@ -9,3 +9,4 @@ target_compile_definitions(fescycle PRIVATE FES_VERSION="${PROJECT_VERSION}"
   FES_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 install(TARGETS fescycle RUNTIME DESTINATION bin)
 add_subdirectory(bike_sim)
+add_subdirectory(stim_bridge)

@@ -68,7 +68,14 @@ foreach(test_source IN LISTS FES_DDS_APP_TESTS)
   target_compile_definitions(${test_name} PRIVATE FES_BIKE_SIM_BIN="$<TARGET_FILE:fescycle-bike-sim>"
     FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
   add_dependencies(${test_name} fescycle-bike-sim)
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS dds)
+  set(labels dds)
+  if(test_name MATCHES "^test_dds_study_")  # the method in real time (minutes): not CI
+    set(labels study)
+    target_link_libraries(${test_name} PRIVATE nlohmann_json::nlohmann_json)
+    target_compile_definitions(${test_name} PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
+    add_dependencies(${test_name} fescycle)
+  endif()
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${labels})
 endforeach()
 
 # `fescycle --headless` on SIGTERM / SIGINT during a session: stop first, exit 143 / 130,
@@ -79,3 +86,14 @@ target_link_libraries(test_headless_signal PRIVATE fescycle_engine fes_warnings
 target_compile_definitions(test_headless_signal PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
 add_dependencies(test_headless_signal fescycle)
 gtest_discover_tests(test_headless_signal DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# fescycle-stim-bridge as a child on the loopback bus, a pty fake RehaStim1
+# (tests/devices/fake_rehastim.h) on the other end of its serial port.
+add_executable(test_stim_bridge test_stim_bridge.cpp)
+target_include_directories(test_stim_bridge PRIVATE ${PROJECT_SOURCE_DIR}/tests/devices)
+target_link_libraries(test_stim_bridge PRIVATE fescycle_dds fes_warnings GTest::gtest_main)
+target_compile_definitions(test_stim_bridge PRIVATE
+  FES_STIM_BRIDGE_BIN="$<TARGET_FILE:fescycle-stim-bridge>"
+  FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+add_dependencies(test_stim_bridge fescycle-stim-bridge)
+gtest_discover_tests(test_stim_bridge DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS dds)
