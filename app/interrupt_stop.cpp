@@ -69,8 +69,14 @@ void InterruptStop::watch() {
     unsigned char byte = 0;
     const ssize_t n = ::read(pipe_[0], &byte, 1);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0 || byte == 0) return;                             // the destructor's quit
-    if (signal_.load(std::memory_order_acquire) != 0) continue;  // already stopping
+    if (n <= 0 || byte == 0) return;  // the destructor's quit
+    if (signal_.load(std::memory_order_acquire) != 0) {
+      // a second signal while the first one's clean exit is under way: the channels are
+      // already stopped, so the process may end at once, as the user insists
+      ::signal(byte, SIG_DFL);
+      ::raise(byte);
+      continue;
+    }
     received_at_ = Clock::now();
     signal_.store(byte, std::memory_order_release);
     if (on_signal_) on_signal_(byte);

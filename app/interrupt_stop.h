@@ -3,8 +3,9 @@
 // handler only writes the signal's number into a pipe (async-signal-safe); a watcher
 // thread reads it and runs `on_signal` at once -- the caller stops all channels there,
 // then requests cancellation. Whatever thread the kernel delivers the signal to, the stop
-// runs on the watcher thread, never inside the handler. Later signals are ignored (the
-// first one is already stopping). One instance per process at a time.
+// runs on the watcher thread, never inside the handler. A second signal while the first
+// one's clean exit is under way (the channels are already stopped) ends the process at
+// once with the default action. One instance per process at a time.
 #include <atomic>
 #include <chrono>
 #include <functional>
