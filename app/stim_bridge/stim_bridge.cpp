@@ -95,6 +95,7 @@ Result<std::unique_ptr<StimBridge>> StimBridge::create(const StimBridgeOptions& 
   auto impl = std::make_unique<Impl>();
   devices::RehaStimConfig device_config;
   device_config.port_path = options.port_path;
+  device_config.ack_timeout = options.ack_timeout;
   auto device = devices::RehaStimStimulator::open(device_config);
   if (!device) return Error{"--port: " + device.error()};
   impl->device = std::move(device).value();

@@ -62,6 +62,10 @@ std::string parseStimBridgeOptions(int argc, const char* const* argv,
       if (!numberIn(value, 30.0, 5000.0, false, &v) || v != std::floor(v))
         return outside(name, value, "an integer in [30, 5000] ms");
       o.limits.lapse_timeout = std::chrono::milliseconds{static_cast<long>(v)};
+    } else if (name == "--ack-timeout-ms") {
+      if (!numberIn(value, 5.0, 500.0, false, &v) || v != std::floor(v))
+        return outside(name, value, "an integer in [5, 500] ms");
+      o.ack_timeout = std::chrono::milliseconds{static_cast<long>(v)};
     } else {
       return "unknown option " + name + " (see --help)";
     }

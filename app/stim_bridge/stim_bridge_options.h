@@ -14,6 +14,8 @@ struct StimBridgeOptions {
   std::string port_path;  // required
   devices::DdsOptions dds;
   devices::StimBridgeConfig limits = defaultLimits();
+  // the device answers in about 2 ms; longer = a lost device (a slow USB adapter: raise it)
+  std::chrono::milliseconds ack_timeout{50};
   bool help = false;
 
   static devices::StimBridgeConfig defaultLimits() {
@@ -39,7 +41,8 @@ inline constexpr const char* kStimBridgeUsage =
     "  --max-pulse-width-us X   refuse commands above X us, (0, 500] (default 300)\n"
     "  --min-frequency-Hz X     refuse stimulating commands below X Hz, [1, 100] (default 20)\n"
     "  --max-frequency-Hz X     refuse stimulating commands above X Hz, [1, 100] (default 50)\n"
-    "  --lapse-ms N             stop when no command came for N ms, 30-5000 (default 100)\n";
+    "  --lapse-ms N             stop when no command came for N ms, 30-5000 (default 100)\n"
+    "  --ack-timeout-ms N       a device silent this long is lost, 5-500 (default 50)\n";
 
 // "" on success, else one line naming the option, its value and the allowed range.
 std::string parseStimBridgeOptions(int argc, const char* const* argv,

@@ -48,11 +48,10 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-// a distinct domain per test and per test process (ctest runs tests in parallel); the
-// bike-sim's tests use 100..229 the same way, offset here so that they do not meet
-int domainFor(int test_index) {
-  return 100 + (static_cast<int>(getpid()) % 26 * 5 + 65 + test_index) % 130;
-}
+// A distinct domain per test: ctest runs each test as its own process, in parallel. Domains
+// 1..96 (test_dds_bike_sim uses 100..229); 8 per process, one per test index (< 8), so two
+// different tests of this file never share one, whatever their pids.
+int domainFor(int test_index) { return 1 + static_cast<int>(getpid()) % 12 * 8 + test_index; }
 
 devices::DdsOptions optionsFor(int domain) {
   devices::DdsOptions o;
@@ -137,8 +136,9 @@ class ChildProcess {
 
 std::vector<std::string> bridgeArgs(const std::string& port, int domain,
                                     const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {FES_STIM_BRIDGE_BIN, "--port", port, "--domain",
-                                   std::to_string(domain)};
+  // the fake answers from the test process: on a loaded CI box later than a device would
+  std::vector<std::string> args = {FES_STIM_BRIDGE_BIN,    "--port",           port, "--domain",
+                                   std::to_string(domain), "--ack-timeout-ms", "300"};
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
@@ -171,10 +171,16 @@ std::optional<Clock::time_point> stopByteAfter(const FakeRehaStim& fake, Clock::
   return std::nullopt;
 }
 
-size_t updatesAfter(const FakeRehaStim& fake, Clock::time_point from) {
+// updates on the line after the first stop byte at or after `from` (in the order the
+// device read them: an update already on its way when the stop came is before it)
+size_t updatesAfterTheStop(const FakeRehaStim& fake, Clock::time_point from) {
+  const auto got = fake.received();
+  size_t i = 0;
+  while (i < got.size() && !(got[i].at >= from && got[i].frame.bytes == sm::Bytes{sm::kStopByte}))
+    ++i;
   size_t n = 0;
-  for (const auto& r : fake.received())
-    if (r.at >= from && r.frame.kind == sm::CommandKind::update) ++n;
+  for (; i < got.size(); ++i)
+    if (got[i].frame.kind == sm::CommandKind::update) ++n;
   return n;
 }
 
@@ -330,6 +336,14 @@ TEST_F(StimBridgeProcess, CommandsReachTheDeviceAsScienceMode1UpdatesAndTheStatu
       "first command -> init %.1f ms\n",
       updates, seconds, static_cast<double>(updates - 1) / seconds, msBetween(t0, got[0].at));
   EXPECT_GE(updates, 8u);
+  // the status of the newest command (it may be on its way)
+  const std::uint64_t sent = controller_->stimulator->commandsSent();
+  EXPECT_TRUE(waitFor(
+      [&] {
+        const auto s = controller_->status();
+        return s && s->acknowledged_command() == sent;
+      },
+      milliseconds{1000}));
   const auto status = controller_->status();
   ASSERT_TRUE(status);
   const auto applied = devices::appliedOf(*status);
@@ -339,7 +353,7 @@ TEST_F(StimBridgeProcess, CommandsReachTheDeviceAsScienceMode1UpdatesAndTheStatu
   EXPECT_DOUBLE_EQ(applied.frequency_Hz, 40.0);
   EXPECT_EQ(status->stop_reason(), "");
   EXPECT_FALSE(status->connection_fault());
-  EXPECT_EQ(status->acknowledged_command(), controller_->stimulator->commandsSent());
+  EXPECT_EQ(status->acknowledged_command(), sent);
 }
 
 TEST_F(StimBridgeProcess, ASilentControllerIsStoppedByTheBridgeItself) {
@@ -361,7 +375,7 @@ TEST_F(StimBridgeProcess, ASilentControllerIsStoppedByTheBridgeItself) {
   EXPECT_GE(after_deadline_ms, -5.0) << "not before the controller was late";
   EXPECT_LT(after_deadline_ms, 400.0);  // goal a few ms; generous for a loaded box
   EXPECT_EQ(status->stop_reason().rfind("controller lapse: ", 0), 0u) << status->stop_reason();
-  EXPECT_EQ(updatesAfter(fake_, stop_at + milliseconds{1}), 0u);
+  EXPECT_EQ(updatesAfterTheStop(fake_, last), 0u);
 }
 
 TEST_F(StimBridgeProcess, AControllerThatLeavesTheBusIsStoppedBeforeItsCommandsLapse) {
@@ -405,7 +419,7 @@ TEST_F(StimBridgeProcess, AnEmergencyStopStopsAtOnceAndLatchesUntilAStart) {
   const double reported_ms = msBetween(pressed, Clock::now());
   // still commands for 300 ms: refused while latched, nothing more at the device
   std::this_thread::sleep_for(milliseconds{300});
-  const size_t updates_latched = updatesAfter(fake_, pressed + milliseconds{5});
+  const size_t updates_latched = updatesAfterTheStop(fake_, pressed);
   EXPECT_EQ(controller_->status()->acknowledged_control(), controller_->control_number);
   // a start re-admits: updates again
   ASSERT_TRUE(controller_->send(msg::SESSION_START));
@@ -418,7 +432,9 @@ TEST_F(StimBridgeProcess, AnEmergencyStopStopsAtOnceAndLatchesUntilAStart) {
       "status 'emergency stop' at the controller %.1f ms\n",
       msBetween(pressed, *stop_at), reported_ms);
   EXPECT_LT(msBetween(pressed, *stop_at), 500.0);  // goal 50 ms; generous for a loaded box
-  EXPECT_TRUE(reported);
+  EXPECT_TRUE(reported) << "status: '" << controller_->status()->stop_reason() << "', applied "
+                        << devices::appliedOf(*controller_->status()).channels[0].current_mA
+                        << " mA";
   EXPECT_EQ(updates_latched, 0u) << "a command while latched is refused";
   EXPECT_TRUE(again) << "a start re-admits the controller";
 }
@@ -449,7 +465,7 @@ TEST_F(StimBridgeProcess, ACommandOverTheBridgesLimitsIsRefusedAndStops) {
   }
   // and a controller that keeps sending within the limits stays stopped (latched)
   controller_->stimulateUntil([] { return false; }, milliseconds{150}, quadricepsCommand());
-  EXPECT_EQ(updatesAfter(fake_, *stopByteAfter(fake_, sent)), 0u);
+  EXPECT_EQ(updatesAfterTheStop(fake_, sent), 0u);
 }
 
 TEST_F(StimBridgeProcess, TheDevicesErrorAcknowledgementIsAFaultInTheStatusClearedByAStart) {
@@ -499,7 +515,7 @@ TEST_F(StimBridgeProcess, SigtermStopsStimulationFirstThenExitsZero) {
               msBetween(signalled, *stop_at), msBetween(signalled, exited));
   EXPECT_EQ(code, 0);
   EXPECT_LT(*stop_at, exited);
-  EXPECT_EQ(updatesAfter(fake_, *stop_at + milliseconds{1}), 0u);
+  EXPECT_EQ(updatesAfterTheStop(fake_, signalled), 0u);
   EXPECT_FALSE(fake_.stimulating());
 }
 
@@ -516,6 +532,7 @@ TEST(StimBridgeOptions, BadOptionsExit2WithOneLineNamingTheOption) {
       {{"--port", fake.slavePath(), "--max-frequency-Hz", "120"}, "--max-frequency-Hz = '120'"},
       {{"--port", fake.slavePath(), "--min-frequency-Hz", "60"}, "--min-frequency-Hz must not"},
       {{"--port", fake.slavePath(), "--lapse-ms", "10"}, "--lapse-ms = '10'"},
+      {{"--port", fake.slavePath(), "--ack-timeout-ms", "2.5"}, "--ack-timeout-ms = '2.5'"},
       {{"--port", fake.slavePath(), "--domain", "400"}, "--domain = '400'"},
       {{"--port", fake.slavePath(), "--dds-profile", "/nonexistent.xml"}, "--dds-profile"},
       {{"--port", "/nonexistent/ttyUSB9"}, "--port: "},
