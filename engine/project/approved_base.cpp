@@ -2,6 +2,7 @@
 
 #include "approval/approval.h"
 #include "approval/stimulation_settings.h"
+#include "project/run_rows.h"
 
 namespace fes::project {
 
@@ -61,6 +62,14 @@ Result<ApprovedBase> approvedBase(const RiderProject& project, const RunSettings
   base.approval_id = a.approval.id;
   base.message = "the sessions vary the approved " + describe(a) + stimulation_text;
   return base;
+}
+
+Result<Pattern> sessionBasePattern(const RiderProject& project, store::RowId run) {
+  auto rows = detail::readRunRows(project.store(), run);
+  if (!rows) return Error{rows.error()};
+  auto base = detail::sessionBaseOf(project.store(), rows.value());
+  if (!base) return Error{base.error()};
+  return base->record.pattern;
 }
 
 Result<std::string> runBaseText(const RiderProject& project, store::RowId run) {

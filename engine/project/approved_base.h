@@ -30,6 +30,10 @@ struct ApprovedBase {
 [[nodiscard]] Result<ApprovedBase> approvedBase(const RiderProject& project,
                                                 const RunSettings& settings);
 
+// The pattern a run's sessions vary: its approved base when it began with one, else its
+// model-based pattern (an error before training has stored that).
+[[nodiscard]] Result<Pattern> sessionBasePattern(const RiderProject& project, store::RowId run);
+
 // The line a run with an approved base reports (empty for a run without one).
 [[nodiscard]] Result<std::string> runBaseText(const RiderProject& project, store::RowId run);
 

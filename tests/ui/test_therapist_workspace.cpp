@@ -362,6 +362,13 @@ class TestTherapistWorkspace : public QObject {
     QVERIFY2(err.contains(QStringLiteral("vary the approved pattern %1").arg(edited_id_)),
              qPrintable(err));
     QVERIFY2(out.contains(QStringLiteral("approved pattern:")), qPrintable(out));
+    // and rode with the stimulation the therapist set for the edit (127 mA on channel 0)
+    QVERIFY2(err.contains(QStringLiteral("with the therapist's stimulation (127/")),
+             qPrintable(err));
+    QCOMPARE(
+        scalar(db_, QStringLiteral("SELECT json_extract(settings_json, "
+                                   "'$.run.max_current_mA[0]') FROM pipeline_runs WHERE id = 2")),
+        QStringLiteral("127.0"));
     const auto report = nlohmann::json::parse(readAll(dir_ + "/report.json"));
     QCOMPARE(report["approved_base"]["pattern_id"].get<qint64>(), edited_id_);
     QCOMPARE(report["approved_base"]["therapist"].get<std::string>(),

@@ -410,10 +410,11 @@ void AdjustPanel::updateParentDifference() {
   QStringList parts;
   if (parent_) {
     for (const auto& d : approval::difference(parent_->stored.record.pattern, pattern_)) {
-      QString muscle = muscleDisplayName(d.muscle);
-      if (d.per_leg) {
-        muscle = d.leg == Leg::left ? tr("left %1").arg(muscle) : tr("right %1").arg(muscle);
-      }
+      const QString muscle = differenceMuscleText(d);
+      const bool same = d.in_base && d.in_other && d.on_shift_deg == 0.0 &&
+                        d.off_shift_deg == 0.0 && d.intensity_change == 0.0 &&
+                        d.ramp_change_deg == 0.0;
+      if (same) continue;  // only what changed
       if (!d.in_other) {
         parts << tr("%1 switched off").arg(muscle);
       } else if (!d.in_base) {

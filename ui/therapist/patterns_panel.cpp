@@ -20,14 +20,18 @@ namespace {
 enum Column { kId, kOrigin, kName, kCreated, kParent, kRider, kModel, kApproved, kColumns };
 
 QString windowsText(const Pattern& p) {
-  QStringList parts;
-  for (const auto& w : p.muscles) {
-    parts << QObject::tr("%1 %2°–%3°")
-                 .arg(muscleDisplayName(w.muscle))
-                 .arg(w.on_deg, 0, 'f', 0)
-                 .arg(w.off_deg, 0, 'f', 0);
-  }
-  return parts.join(QStringLiteral("; "));
+  const auto windows = [](const std::vector<StimulationWindow>& list) {
+    QStringList parts;
+    for (const auto& w : list) {
+      parts << QObject::tr("%1 %2°–%3°")
+                   .arg(muscleDisplayName(w.muscle))
+                   .arg(w.on_deg, 0, 'f', 0)
+                   .arg(w.off_deg, 0, 'f', 0);
+    }
+    return parts.join(QStringLiteral("; "));
+  };
+  if (p.linked()) return windows(p.muscles);
+  return QObject::tr("right: %1 · left: %2").arg(windows(p.muscles), windows(p.left_muscles));
 }
 
 }  // namespace
@@ -206,7 +210,7 @@ QString PatternsPanel::differenceText() const {
     QStringList parts;
     for (const auto& d :
          approval::difference(base->stored.record.pattern, other->stored.record.pattern)) {
-      const QString muscle = muscleDisplayName(d.muscle);
+      const QString muscle = differenceMuscleText(d);
       if (!d.in_other) {
         parts << tr("%1: not stimulated").arg(muscle);
       } else if (!d.in_base) {

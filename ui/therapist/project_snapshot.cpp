@@ -1,6 +1,9 @@
 #include "therapist/project_snapshot.h"
 
 #include <QCoreApplication>
+#include <QObject>
+
+#include "widgets/widget_style.h"
 
 namespace fes::ui {
 
@@ -33,6 +36,13 @@ Result<ProjectSnapshot> readSnapshot(const project::RiderProject& project) {
   if (!approvals) return Error{approvals.error()};
   s.approvals = std::move(approvals).value();
   return s;
+}
+
+QString differenceMuscleText(const approval::WindowDifference& d) {
+  const QString muscle = muscleDisplayName(d.muscle);
+  if (!d.per_leg) return muscle;
+  return d.leg == Leg::left ? QObject::tr("left %1").arg(muscle)
+                            : QObject::tr("right %1").arg(muscle);
 }
 
 QString patternOriginText(const approval::PatternEntry& entry) {

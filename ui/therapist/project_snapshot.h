@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "approval/approval.h"
+#include "approval/pattern_edits.h"
 #include "approval/session_history.h"
 #include "project/rider_project.h"
 
@@ -30,6 +31,9 @@ struct ProjectSnapshot {
 QString patternOriginText(const approval::PatternEntry& entry);
 // "#12 model-based 2026-12-17 16:05" — a pattern's label on a dial and in lists.
 QString patternLabel(const approval::PatternEntry& entry);
+// The muscle a difference line is about: "quadriceps", or "left quadriceps" when either
+// pattern has unlinked legs.
+QString differenceMuscleText(const approval::WindowDifference& difference);
 // "2026-12-17 16:05" from an ISO-8601 UTC stamp (UTC, to the minute).
 QString shortTime(const std::string& iso);
 

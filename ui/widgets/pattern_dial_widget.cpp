@@ -176,7 +176,9 @@ QString PatternDialWidget::toolTipTextAt(QPointF pos) const {
     const double on_here =
         left ? p.pattern.leftIntensity(m, crank_rad) : p.pattern.rightIntensity(m, crank_rad);
     QString leg = left ? tr("left leg") : tr("right leg");
-    text += u'\n' + tr("%1, %2: %3").arg(muscleDisplayName(m), leg, windowText(p.pattern, m));
+    text += u'\n' + tr("%1, %2: %3")
+                        .arg(muscleDisplayName(m), leg,
+                             windowText(p.pattern, m, left ? Leg::left : Leg::right));
     text += u'\n' + (on_here > 0.0 ? tr("stimulated here") : tr("not stimulated here"));
   }
   return text;
@@ -329,7 +331,8 @@ void PatternDialWidget::edited() {
   emit patternEdited(patterns_.front().pattern);
 }
 
-QString PatternDialWidget::windowText(const Pattern& pattern, MuscleGroup muscle) const {
+QString PatternDialWidget::windowText(const Pattern& pattern, MuscleGroup muscle,
+                                      std::optional<Leg> only_leg) const {
   const auto legText = [&](Leg leg) {
     const StimulationWindow* w = pattern.window(leg, muscle);
     if (w == nullptr || !plot::drawableWindow(*w)) return tr("not stimulated");
@@ -341,8 +344,19 @@ QString PatternDialWidget::windowText(const Pattern& pattern, MuscleGroup muscle
     if (w->ramp_deg > 0.0) s += QStringLiteral(" · ") + tr("ramp %1").arg(degreesText(w->ramp_deg));
     return s;
   };
+  if (only_leg) return legText(*only_leg);
   if (pattern.linked()) return legText(Leg::right);
-  return tr("R %1; L %2").arg(legText(Leg::right), legText(Leg::left));
+  // unlinked: both legs' windows, short (intensity and ramp are in the tooltip)
+  const auto shortText = [&](Leg leg) {
+    const StimulationWindow* w = pattern.window(leg, muscle);
+    if (w == nullptr || !plot::drawableWindow(*w)) return tr("off");
+    // whole degrees: two legs share one line
+    const auto whole = [](double deg) {
+      return QStringLiteral("%1°").arg(std::lround(wrapDegrees(deg)) % 360);
+    };
+    return tr("%1→%2").arg(whole(w->on_deg), whole(w->off_deg));
+  };
+  return tr("R %1 · L %2").arg(shortText(Leg::right), shortText(Leg::left));
 }
 
 void PatternDialWidget::updateAccessibleText() {

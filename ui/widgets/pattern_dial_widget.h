@@ -107,7 +107,10 @@ class PatternDialWidget : public QWidget {
   void pushUndo();
   void edited();
   void updateAccessibleText();
-  [[nodiscard]] QString windowText(const Pattern& pattern, MuscleGroup muscle) const;
+  // one leg's window in full, or (no leg) what the dial's line shows: the window, or both
+  // legs' windows in short when they are unlinked
+  [[nodiscard]] QString windowText(const Pattern& pattern, MuscleGroup muscle,
+                                   std::optional<Leg> leg = std::nullopt) const;
 
   std::vector<plot::DialPattern> patterns_;
   size_t ignored_patterns_ = 0;

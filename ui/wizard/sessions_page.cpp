@@ -6,6 +6,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "project/approved_base.h"
 #include "wizard/pattern_text.h"
 
 namespace fes::ui {
@@ -30,6 +31,9 @@ SessionsPage::SessionsPage(WizardState& state, QWidget* parent) : WizardPage(sta
   table_->setFocusPolicy(Qt::NoFocus);
   table_->setAccessibleName(tr("Sessions"));
   left->addWidget(table_, 1);
+  base_ = makeText({}, this);
+  base_->setAccessibleName(tr("The pattern the sessions vary"));
+  left->addWidget(base_);
   start_ = new QPushButton(tr("&Start session 1"), this);
   start_->setAccessibleName(tr("Start the next session"));
   start_->setMinimumHeight(56);
@@ -113,8 +117,21 @@ void SessionsPage::initializePage() {
   const pipeline::PipelineResult r = state_.result();
   const auto settings = state_.settings();
   plan_.clear();
-  if (settings && !r.model_based.muscles.empty()) {
-    auto plan = session::planSessions(r.model_based, settings->options.plan);
+  // the sessions vary the run's base: the therapist-approved pattern when the run began
+  // with one (and the page says so), else the model-based pattern
+  base_->clear();
+  Pattern base = r.model_based;
+  if (const auto run = state_.run(); run && settings && settings->base_pattern_id) {
+    if (auto approved = project::sessionBasePattern(state_.project(), *run)) {
+      base = std::move(approved).value();
+    }
+    if (auto text = project::runBaseText(state_.project(), *run); text && !text.value().empty()) {
+      base_->setText(
+          tr("Approved by the therapist: %1.").arg(QString::fromStdString(text.value())));
+    }
+  }
+  if (settings && !base.muscles.empty()) {
+    auto plan = session::planSessions(base, settings->options.plan);
     if (plan) plan_ = std::move(plan).value();
   }
   table_->setRowCount(static_cast<int>(plan_.size()));

@@ -33,6 +33,8 @@ class SessionsPage final : public WizardPage {
   CadenceChart* chart() const { return chart_; }
   PatternDialWidget* dial() const { return dial_; }
   QLabel* statusLabel() const { return status_; }
+  // "Approved by the therapist: the sessions of run 2 vary ..." or empty
+  QLabel* baseLabel() const { return base_; }
   [[nodiscard]] int restLeft() const { return rest_left_; }
   void skipRest();
 
@@ -49,6 +51,7 @@ class SessionsPage final : public WizardPage {
   QCheckBox* fast_ = nullptr;
   QLabel* status_ = nullptr;
   QLabel* rest_ = nullptr;
+  QLabel* base_ = nullptr;
   QTimer rest_timer_;
   int rest_left_ = 0;
   int trace_ = -1;
