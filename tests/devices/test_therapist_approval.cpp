@@ -23,6 +23,7 @@
 #include "project/approved_base.h"
 #include "project/stages.h"
 #include "safety/safety_limits.h"
+#include "safety/stimulation_bounds.h"
 
 namespace {
 
@@ -45,15 +46,6 @@ int rawExecute(const std::string& path, const std::string& sql) {
   const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr);
   sqlite3_close(db);
   return rc;
-}
-
-approval::StimulationBounds boundsOf(const devices::SafetyLimits& limits) {
-  approval::StimulationBounds b;
-  b.max_current_mA = limits.max_current_mA;
-  b.max_pulse_width_us = limits.max_pulse_width_us;
-  b.min_frequency_Hz = limits.min_frequency_Hz;
-  b.max_frequency_Hz = limits.max_frequency_Hz;
-  return b;
 }
 
 TEST(TherapistApproval, ChecksumIsFnv1a64) {
@@ -130,7 +122,7 @@ TEST(TherapistApproval, EditIsANewPatternWithItsParent) {
   edit.therapist = "Dr. Ada Lovelace";
   edit.stimulation.current_mA[0] = 500.0;  // beyond every limit: stored clamped
   edit.stimulation.frequency_Hz = 3.0;
-  const auto bounds = boundsOf(devices::SafetyLimits{});
+  const auto bounds = devices::stimulationBounds(devices::SafetyLimits{});
   auto id = approval::saveTherapistEdit(db, edit, bounds);
   ASSERT_TRUE(id) << id.error();
   const auto stored = db.loadPattern(id.value()).value();
@@ -157,7 +149,7 @@ TEST(TherapistApproval, NoEditLeavesTheSafetyLimits) {
   limits.max_pulse_width_us = 350;
   limits.min_frequency_Hz = 20;
   limits.max_frequency_Hz = 45;
-  const auto bounds = boundsOf(limits);
+  const auto bounds = devices::stimulationBounds(limits);
   std::uniform_real_distribution<double> wide(-2000.0, 2000.0);
   std::uniform_int_distribution<int> pick(0, 12);
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -26,6 +26,7 @@
 #include "pipeline/pipeline.h"
 #include "project/stages.h"
 #include "safety/safety_limits.h"
+#include "safety/stimulation_bounds.h"
 #include "sim/simulate.h"
 #include "therapist/adjust_panel.h"
 #include "therapist/approve_dialog.h"
@@ -37,15 +38,6 @@
 namespace fes::ui {
 
 namespace {
-
-approval::StimulationBounds boundsOf(const devices::SafetyLimits& limits) {
-  approval::StimulationBounds b;
-  b.max_current_mA = limits.max_current_mA;
-  b.max_pulse_width_us = limits.max_pulse_width_us;
-  b.min_frequency_Hz = limits.min_frequency_Hz;
-  b.max_frequency_Hz = limits.max_frequency_Hz;
-  return b;
-}
 
 QString fileStamp(const QString& path) {
   QString stamp;
@@ -71,7 +63,7 @@ QString stageText(const project::NextStage& next) {
 
 TherapistWindow::TherapistWindow(QWidget* parent) : QMainWindow(parent) {
   setObjectName(QStringLiteral("TherapistWindow"));
-  bounds_ = boundsOf(devices::SafetyLimits{});
+  bounds_ = devices::stimulationBounds(devices::SafetyLimits{});
   resize(1280, 860);
   setMinimumSize(1024, 640);
 
