@@ -45,6 +45,15 @@ build() {
   cmake --build --preset "$preset" -j "$(nproc)"
 }
 
+# The ten slowest tests of the last run (ctest's cost data: name, runs, seconds), so a
+# suite that grows slow is seen in every run's log.
+slowest_tests() {
+  local cost="$1/Testing/Temporary/CTestCostData.txt"
+  [[ -f "$cost" ]] || return 0
+  echo "setup: the ten slowest tests (seconds):"
+  awk '/^---/ { exit } NF == 3 { printf "%8.1f  %s\n", $3, $1 }' "$cost" | sort -rn | head -10
+}
+
 case "$mode" in
   deps)
     install_packages
@@ -62,7 +71,10 @@ case "$mode" in
     install_packages
     build ci
     export QT_QPA_PLATFORM=offscreen
-    ctest --preset ci "$@"
+    status=0
+    ctest --preset ci "$@" || status=$?
+    slowest_tests build/ci
+    exit "$status"
     ;;
   *)
     echo "usage: bash packaging/setup.sh run|test|deps" >&2
