@@ -17,7 +17,7 @@
 //   the README does not say relative to what, so the test passes the absolute path.
 // - How the bike-sim ends: the README gives the stim bridge's SIGTERM behaviour (exit 0) but
 //   not the bike-sim's; this test expects the same (observed: exit 0).
-// - time_s is not strictly increasing: now and then (0 to 17 of 400 seen) a sample repeats
+// - time_s is not strictly increasing: now and then (0 to 39 of 400 seen) a sample repeats
 //   the previous one's time, angle and cadence under a new sequence number. The README does
 //   not say a reader may see that (nor time_s's step, seen 1/280 s, or the angle's, seen
 //   360/1024 deg), so the test asserts time never goes backwards and keeps wall-clock pace.
