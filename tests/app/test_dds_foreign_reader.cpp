@@ -68,9 +68,9 @@ namespace rtps = eprosima::fastrtps::rtps;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-// Own domain: the project's DDS tests use low ids (1..96 and the bike-sim test's); 211 is
-// inside the bike-sim's 0-232 and keeps the well-known ports below 65535.
-constexpr int kDomain = 211;
+// Own domain: the stim-bridge tests use 1..96, the bike-sim tests 100..229 (ctest runs
+// tests in parallel); 231 is free and keeps the well-known ports below 65535 (<= 232).
+constexpr int kDomain = 231;
 constexpr const char* kCrankTopic = "rt/fescycle/crank_state";
 constexpr const char* kCrankTypeName = "fescycle::msg::dds_::CrankState_";
 
