@@ -7,8 +7,6 @@
 // in /dev/shm. Latencies are measured and printed; asserted only with wide margins (a
 // loaded 2-core CI machine).
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include "../support/child_process.h"
+#include "../support/dds_domains.h"
 #include "dds/bus_messages.h"
 #include "dds/dds_bus.h"
 #include "dds/dds_crank_sensor.h"
@@ -43,7 +43,7 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
 
 // a distinct domain per test and per test process (ctest runs tests in parallel)
 int domainFor(int test_index) {
-  return 100 + (static_cast<int>(getpid()) % 26 * 5 + test_index) % 130;
+  return fes::testing::ddsDomainFor(fes::testing::kBikeSimDomains, test_index);
 }
 
 devices::DdsOptions optionsFor(int domain) {
@@ -53,56 +53,14 @@ devices::DdsOptions optionsFor(int domain) {
   return o;
 }
 
-std::set<std::string> shmEntries() {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator("/dev/shm"))
-    names.insert(e.path().filename().string());
-  return names;
+// The bike simulator's command line on `domain` (run as a fes::testing::ChildProcess);
+// --duration 30 a backstop should the test hang.
+std::vector<std::string> bikeSimArgs(int domain, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {FES_BIKE_SIM_BIN, "--domain", std::to_string(domain),
+                                   "--duration", "30"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
 }
-
-// The bike simulator as a child process: killed with the test process (PDEATHSIG), stopped
-// with SIGTERM (it then stops stimulation and leaves the bus), SIGKILL after 3 s.
-class BikeSimProcess {
- public:
-  BikeSimProcess(int domain, const std::vector<std::string>& extra) {
-    std::vector<std::string> args = {FES_BIKE_SIM_BIN, "--domain", std::to_string(domain),
-                                     "--duration", "30"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-  }
-  ~BikeSimProcess() { stop(); }
-  pid_t pid() const { return pid_; }
-  // exit status of a SIGTERM'd bike (0 = it shut down cleanly)
-  int stop() {
-    if (pid_ <= 0) return exit_code_;
-    kill(pid_, SIGTERM);
-    const auto deadline = Clock::now() + milliseconds{3000};
-    int status = 0;
-    while (waitpid(pid_, &status, WNOHANG) == 0) {
-      if (Clock::now() > deadline) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        break;
-      }
-      std::this_thread::sleep_for(milliseconds{5});
-    }
-    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    pid_ = -1;
-    return exit_code_;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int exit_code_ = -1;
-};
 
 // Local UDP addresses of the process's sockets (/proc: its fds' inodes in /proc/net/udp[6]).
 std::vector<std::string> udpAddressesOf(pid_t pid) {
@@ -194,20 +152,17 @@ Clock::time_point stimulateUntil(devices::DdsRig& rig, Stop&& stop, milliseconds
 
 class DdsBikeSim : public ::testing::Test {
  protected:
-  void SetUp() override { shm_before_ = shmEntries(); }
+  void SetUp() override { shm_before_ = fes::testing::fastDdsShmEntries(); }
   void TearDown() override {
-    std::set<std::string> left;
-    for (const auto& name : shmEntries()) {
-      if (!shm_before_.count(name) && name.find("fast") != std::string::npos) left.insert(name);
-    }
-    EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << *left.begin();
+    const auto left = fes::testing::addedShmEntries(shm_before_, fes::testing::fastDdsShmEntries());
+    EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << left.front();
   }
   std::set<std::string> shm_before_;
 };
 
 TEST_F(DdsBikeSim, CrankSamplesArriveAtLeast100HzAndTheBikeListensOnLoopbackOnly) {
   const int domain = domainFor(0);
-  BikeSimProcess bike(domain, {});
+  fes::testing::ChildProcess bike(bikeSimArgs(domain, {}));
   auto rig = makeRig(domain);
   ASSERT_NE(rig, nullptr);
   rig->prepareSession(90.0);
@@ -242,7 +197,7 @@ TEST_F(DdsBikeSim, CrankSamplesArriveAtLeast100HzAndTheBikeListensOnLoopbackOnly
 
 TEST_F(DdsBikeSim, AStalledCrankStreamStopsStimulationThroughTheSafetyLayer) {
   const int domain = domainFor(1);
-  BikeSimProcess bike(domain, {"--freeze-at", "1.0"});
+  fes::testing::ChildProcess bike(bikeSimArgs(domain, {"--freeze-at", "1.0"}));
   auto rig = makeRig(domain);
   ASSERT_NE(rig, nullptr);
   rig->prepareSession(0.0);
@@ -276,7 +231,7 @@ TEST_F(DdsBikeSim, AStalledCrankStreamStopsStimulationThroughTheSafetyLayer) {
 
 TEST_F(DdsBikeSim, AFrozenControllerIsStoppedByTheBikeItself) {
   const int domain = domainFor(2);
-  BikeSimProcess bike(domain, {});
+  fes::testing::ChildProcess bike(bikeSimArgs(domain, {}));
   // the controller as a raw command stream, with no safety layer or watchdog of its own
   // on this side (a whole controller process frozen): only the bike can stop it
   auto bus = devices::DdsBus::create(optionsFor(domain));
@@ -314,7 +269,7 @@ TEST_F(DdsBikeSim, AFrozenControllerIsStoppedByTheBikeItself) {
 
 TEST_F(DdsBikeSim, AnEmergencyStopOnTheBusTurnsStimulationOff) {
   const int domain = domainFor(3);
-  BikeSimProcess bike(domain, {});
+  fes::testing::ChildProcess bike(bikeSimArgs(domain, {}));
   auto rig = makeRig(domain);
   ASSERT_NE(rig, nullptr);
   // the operator's e-stop button: another participant on the bus
@@ -372,8 +327,9 @@ namespace {
 
 TEST_F(DdsBikeSim, InjectedCrankFaultsReachTheControllerWhichKeepsOnlyNewerSamples) {
   const int domain = domainFor(4);
-  BikeSimProcess bike(domain, {"--drop", "0.2", "--duplicate", "0.3", "--reorder", "0.2", "--delay",
-                               "20", "--seed", "7", "--disconnect-at", "2.0"});
+  fes::testing::ChildProcess bike(
+      bikeSimArgs(domain, {"--drop", "0.2", "--duplicate", "0.3", "--reorder", "0.2", "--delay",
+                           "20", "--seed", "7", "--disconnect-at", "2.0"}));
   auto rig = makeRig(domain);
   ASSERT_NE(rig, nullptr);
   rig->prepareSession(0.0);

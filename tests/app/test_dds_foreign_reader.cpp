@@ -1,5 +1,6 @@
 // A third party's reader of the crank stream, written from devices/README.md alone (issue 16,
-// acceptance 5): no FES Cycle header, no type generated from the project's IDL. The crank-state
+// acceptance 5): no FES Cycle header (only the tests' child-process and domain helpers of
+// tests/support), no type generated from the project's IDL. The crank-state
 // type is hand-written below as a Fast DDS TopicDataType with its own CDR (de)serialisation of
 // the README's layout {double time_s, double crank_angle_deg, double cadence_rpm,
 // uint64 sequence_number}, CDR_LE, @final, keyless. The fescycle-bike-sim binary runs as a
@@ -23,11 +24,7 @@
 //   360/1024 deg), so the test asserts time never goes backwards and keeps wall-clock pace.
 
 #include <fastdds/rtps/common/SerializedPayload.h>
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -59,7 +56,8 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "../support/child_process.h"
+#include "../support/dds_domains.h"
 
 namespace {
 
@@ -68,9 +66,9 @@ namespace rtps = eprosima::fastrtps::rtps;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-// Own domain: the stim-bridge tests use 1..96, the bike-sim tests 100..229 (ctest runs
-// tests in parallel); 231 is free and keeps the well-known ports below 65535 (<= 232).
-constexpr int kDomain = 231;
+// Own domain (tests/support/dds_domains.h: no other DDS test uses it; ctest runs tests in
+// parallel).
+const int kDomain = fes::testing::ddsDomainFor(fes::testing::kForeignReaderDomains);
 constexpr const char* kCrankTopic = "rt/fescycle/crank_state";
 constexpr const char* kCrankTypeName = "fescycle::msg::dds_::CrankState_";
 
@@ -216,91 +214,17 @@ class CrankListener final : public dds::DataReaderListener {
   int matched_ = 0;
 };
 
-// fescycle-bike-sim as a child; always stopped and reaped (SIGTERM, then SIGKILL).
-class BikeSimChild {
- public:
-  explicit BikeSimChild(const std::vector<std::string>& args, const std::string& log_path)
-      : log_path_(log_path) {
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(FES_BIKE_SIM_BIN));
-    for (const auto& arg : args) argv.push_back(const_cast<char*>(arg.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    if (posix_spawn(&pid_, FES_BIKE_SIM_BIN, &actions, nullptr, argv.data(), environ) != 0)
-      pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  BikeSimChild(const BikeSimChild&) = delete;
-  BikeSimChild& operator=(const BikeSimChild&) = delete;
-  ~BikeSimChild() {
-    stop();
-    std::error_code ignored;
-    std::filesystem::remove(log_path_, ignored);
-  }
-
-  bool started() const { return pid_ > 0; }
-  bool running() {
-    if (pid_ <= 0 || reaped_) return false;
-    if (waitpid(pid_, &status_, WNOHANG) == pid_) reaped_ = true;
-    return !reaped_;
-  }
-  // Returns the exit status as waitpid gives it.
-  int stop() {
-    if (pid_ <= 0 || reaped_) return status_;
-    kill(pid_, SIGTERM);
-    const auto give_up = Clock::now() + 3s;
-    while (Clock::now() < give_up) {
-      if (waitpid(pid_, &status_, WNOHANG) == pid_) {
-        reaped_ = true;
-        return status_;
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, &status_, 0);
-    reaped_ = true;
-    return status_;
-  }
-  std::string log() const {
-    std::ifstream in(log_path_);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-  }
-
- private:
-  std::string log_path_;
-  pid_t pid_ = -1;
-  int status_ = 0;
-  bool reaped_ = false;
-};
-
-std::set<std::string> fastDdsShmEntries() {
-  std::set<std::string> names;
-  std::error_code error;
-  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", error)) {
-    const std::string name = entry.path().filename().string();
-    if (name.find("fastrtps") != std::string::npos || name.find("fastdds") != std::string::npos)
-      names.insert(name);
-  }
-  return names;
-}
-
 TEST(DdsForeignReader, ReceivesTheCrankStreamFromTheReadmeAlone) {
-  const std::set<std::string> shm_before = fastDdsShmEntries();
+  const std::set<std::string> shm_before = fes::testing::fastDdsShmEntries();
   const std::string profile = std::string(FES_RESOURCES_DIR) + "/dds/loopback.xml";
   const std::string log_path = (std::filesystem::temp_directory_path() /
                                 ("fes_foreign_reader_" + std::to_string(getpid()) + ".log"))
                                    .string();
 
   // --duration is a backstop: the child ends by itself even if this process dies.
-  BikeSimChild bike(
-      {"--domain", std::to_string(kDomain), "--dds-profile", profile, "--duration", "30"},
-      log_path);
+  fes::testing::ChildProcess bike({FES_BIKE_SIM_BIN, "--domain", std::to_string(kDomain),
+                                   "--dds-profile", profile, "--duration", "30"},
+                                  fes::testing::ChildOutput::to_log_file, log_path);
   ASSERT_TRUE(bike.started()) << "could not start " << FES_BIKE_SIM_BIN;
 
   CrankListener listener;  // outlives the participant (declared before its guard)
@@ -373,10 +297,9 @@ TEST(DdsForeignReader, ReceivesTheCrankStreamFromTheReadmeAlone) {
 
   // Reader gone before the checks: no more receive-thread writes to crank_type.
   participant_guard.release();
-  const int status = bike.stop();
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
-      << "bike-sim on SIGTERM: status " << status << "; log:\n"
-      << bike.log();
+  const int exit_code = bike.stop();
+  EXPECT_EQ(exit_code, 0) << "bike-sim on SIGTERM: exit code " << exit_code << "; log:\n"
+                          << bike.log();
 
   ASSERT_GE(in_window, 100U) << "fewer than 100 crank samples in 2 s";
   EXPECT_EQ(crank_type->rejected_payloads, 0U);
@@ -421,10 +344,7 @@ TEST(DdsForeignReader, ReceivesTheCrankStreamFromTheReadmeAlone) {
   EXPECT_GT(rate_Hz, 50.0);
   EXPECT_LT(rate_Hz, 400.0);
 
-  const std::set<std::string> shm_after = fastDdsShmEntries();
-  std::vector<std::string> added;
-  std::set_difference(shm_after.begin(), shm_after.end(), shm_before.begin(), shm_before.end(),
-                      std::back_inserter(added));
+  const auto added = fes::testing::addedShmEntries(shm_before, fes::testing::fastDdsShmEntries());
   EXPECT_TRUE(added.empty()) << "new in /dev/shm: " << (added.empty() ? "" : added.front());
 }
 

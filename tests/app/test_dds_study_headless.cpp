@@ -4,9 +4,6 @@
 // and each session's mean cadence within 2 RPM. Real time: ten 10-s sessions and two 5-s
 // evaluations take about 100 s, so this is labelled `study` (ctest --preset study), not CI.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -17,7 +14,9 @@
 #include <thread>
 #include <vector>
 
+#include "../support/child_process.h"
 #include "../support/cli_run.h"
+#include "../support/dds_domains.h"
 
 namespace {
 
@@ -30,26 +29,18 @@ const std::string kBudget =
 TEST(DdsStudyHeadless, TheMethodOnTheBikeSimMatchesTheInProcessRun) {
   const fs::path dir = fes::testing::scratchPath("fescycle_dds_study", "run");
   fs::remove_all(dir);
-  const int domain = 100 + static_cast<int>(getpid()) % 120;
-  const pid_t bike = fork();
-  if (bike == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGKILL);
-    const std::string d = std::to_string(domain);
-    execl(FES_BIKE_SIM_BIN, FES_BIKE_SIM_BIN, "--domain", d.c_str(), "--rider", "typical",
-          "--duration", "600", static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const int domain = fes::testing::ddsDomainFor(fes::testing::kDdsStudyDomains);
+  fes::testing::ChildProcess bike({FES_BIKE_SIM_BIN, "--domain", std::to_string(domain), "--rider",
+                                   "typical", "--duration", "600"});
   const auto t0 = std::chrono::steady_clock::now();
   const auto dds =
       fes::testing::runFescycle(kBudget + " --devices dds --domain " + std::to_string(domain) +
                                     " --out " + (dir / "dds").string(),
                                 dir / "dds_io");
   const double dds_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  kill(bike, SIGTERM);
-  int status = 0;
-  waitpid(bike, &status, 0);
+  const int bike_exit_code = bike.stop();
   ASSERT_EQ(dds.exit_code, 0) << dds.err;
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the bike shut down cleanly";
+  EXPECT_EQ(bike_exit_code, 0) << "the bike shut down cleanly";
   const auto local = fes::testing::runFescycle(
       kBudget + " --cyclist typical --out " + (dir / "local").string(), dir / "local_io");
   ASSERT_EQ(local.exit_code, 0) << local.err;

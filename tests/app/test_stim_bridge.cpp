@@ -8,9 +8,6 @@
 // options exit 2 with one line. Latencies are measured at the fake and printed; asserted
 // only with wide margins (a loaded 2-core CI machine).
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,6 +25,8 @@
 #include <thread>
 #include <vector>
 
+#include "../support/child_process.h"
+#include "../support/dds_domains.h"
 #include "dds/bus_messages.h"
 #include "dds/dds_bus.h"
 #include "dds/dds_stimulator.h"
@@ -35,11 +34,12 @@
 
 namespace {
 
-namespace fs = std::filesystem;
 namespace sm = fes::devices::sciencemode1;
 namespace msg = fescycle::msg;
 using namespace fes;
 using fes::testing::Answer;
+using fes::testing::ChildOutput;
+using fes::testing::ChildProcess;
 using fes::testing::FakeRehaStim;
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
@@ -48,10 +48,10 @@ double msBetween(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-// A distinct domain per test: ctest runs each test as its own process, in parallel. Domains
-// 1..96 (test_dds_bike_sim uses 100..229); 8 per process, one per test index (< 8), so two
-// different tests of this file never share one, whatever their pids.
-int domainFor(int test_index) { return 1 + static_cast<int>(getpid()) % 12 * 8 + test_index; }
+// a distinct domain per test and per test process (ctest runs tests in parallel)
+int domainFor(int test_index) {
+  return fes::testing::ddsDomainFor(fes::testing::kStimBridgeDomains, test_index);
+}
 
 devices::DdsOptions optionsFor(int domain) {
   devices::DdsOptions o;
@@ -59,80 +59,6 @@ devices::DdsOptions optionsFor(int domain) {
   o.profile_path = std::string(FES_RESOURCES_DIR) + "/dds/loopback.xml";
   return o;
 }
-
-std::set<std::string> shmEntries() {
-  std::set<std::string> names;
-  for (const auto& e : fs::directory_iterator("/dev/shm"))
-    names.insert(e.path().filename().string());
-  return names;
-}
-
-// A child process, its stderr in a pipe: killed with the test process (PDEATHSIG); stop()
-// sends SIGTERM and reaps it (SIGKILL after 3 s); always reaped by the destructor.
-class ChildProcess {
- public:
-  explicit ChildProcess(std::vector<std::string> args) {
-    int err[2];
-    if (pipe(err) != 0) return;
-    pid_ = fork();
-    if (pid_ == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
-      dup2(err[1], STDERR_FILENO);
-      close(err[0]);
-      close(err[1]);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    close(err[1]);
-    stderr_fd_ = err[0];
-  }
-  ~ChildProcess() {
-    stop();
-    if (stderr_fd_ >= 0) close(stderr_fd_);
-  }
-  // exit code (128 + signal when killed) once it ended by itself, within `timeout`
-  std::optional<int> waitExit(milliseconds timeout) {
-    const auto deadline = Clock::now() + timeout;
-    while (pid_ > 0) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        pid_ = -1;
-        break;
-      }
-      if (Clock::now() > deadline) return std::nullopt;
-      std::this_thread::sleep_for(milliseconds{2});
-    }
-    return exit_code_;
-  }
-  int stop() {
-    if (pid_ <= 0) return exit_code_;
-    kill(pid_, SIGTERM);
-    if (const auto code = waitExit(milliseconds{3000})) return *code;
-    kill(pid_, SIGKILL);
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    exit_code_ = 128 + SIGKILL;
-    return exit_code_;
-  }
-  std::string stderrText() {  // after it ended
-    std::string text;
-    char buffer[512];
-    ssize_t n = 0;
-    while ((n = read(stderr_fd_, buffer, sizeof buffer)) > 0)
-      text.append(buffer, static_cast<size_t>(n));
-    return text;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int exit_code_ = -1;
-  int stderr_fd_ = -1;
-};
 
 std::vector<std::string> bridgeArgs(const std::string& port, int domain,
                                     const std::vector<std::string>& extra = {}) {
@@ -280,19 +206,16 @@ class StatusWatcher final : public eprosima::fastdds::dds::DataReaderListener {
 
 class StimBridgeProcess : public ::testing::Test {
  protected:
-  void SetUp() override { shm_before_ = shmEntries(); }
+  void SetUp() override { shm_before_ = fes::testing::fastDdsShmEntries(); }
   void TearDown() override {
-    std::set<std::string> left;
-    for (const auto& name : shmEntries()) {
-      if (!shm_before_.count(name) && name.find("fast") != std::string::npos) left.insert(name);
-    }
-    EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << *left.begin();
+    const auto left = fes::testing::addedShmEntries(shm_before_, fes::testing::fastDdsShmEntries());
+    EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << left.front();
     EXPECT_TRUE(fake_.violations().empty()) << fake_.violations().front();
   }
   // starts the bridge on the fake's port and the controller; true when they found each other
   bool start(int test_index, const std::vector<std::string>& extra = {}) {
     const int domain = domainFor(test_index);
-    bridge_.emplace(bridgeArgs(fake_.slavePath(), domain, extra));
+    bridge_.emplace(bridgeArgs(fake_.slavePath(), domain, extra), ChildOutput::stderr_to_pipe);
     controller_.emplace(domain);
     return controller_->bridgeFound();
   }
@@ -541,7 +464,7 @@ TEST(StimBridgeOptions, BadOptionsExit2WithOneLineNamingTheOption) {
   for (const auto& c : cases) {
     std::vector<std::string> args = {FES_STIM_BRIDGE_BIN};
     args.insert(args.end(), c.args.begin(), c.args.end());
-    ChildProcess child(args);
+    ChildProcess child(args, ChildOutput::stderr_to_pipe);
     const auto code = child.waitExit(milliseconds{5000});
     ASSERT_TRUE(code) << c.names;
     const std::string text = child.stderrText();
