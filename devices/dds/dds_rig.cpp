@@ -54,6 +54,28 @@ class DdsRig::HeartbeatListener final : public dds::DataReaderListener {
 Result<std::unique_ptr<DdsRig>> DdsRig::create(const DdsOptions& options,
                                                const SafetyLimits& limits,
                                                std::chrono::milliseconds discovery_timeout) {
+  auto opened = open(options, limits);
+  if (!opened) return Error{opened.error()};
+  std::unique_ptr<DdsRig> rig = std::move(opened).value();
+  // discovery: a bike (crank writer), a stimulator (command reader) and its first status
+  const auto deadline = std::chrono::steady_clock::now() + discovery_timeout;
+  while (!rig->discovered()) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      const DdsDiscovery d = rig->discovery();
+      return Error{"DDS: no rig answered on domain " + std::to_string(options.domain) + " within " +
+                   std::to_string(discovery_timeout.count()) + " ms (crank writers " +
+                   std::to_string(d.crank_writers_alive) + ", stimulators " +
+                   std::to_string(d.stimulators) + ", status " +
+                   (rig->stimulator_->latestStatus() ? "stale" : "none") + ", heartbeat " +
+                   (d.peer_role.empty() ? "none" : d.peer_role) + ")"};
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds{10});
+  }
+  return rig;
+}
+
+Result<std::unique_ptr<DdsRig>> DdsRig::open(const DdsOptions& options,
+                                             const SafetyLimits& limits) {
   std::unique_ptr<DdsRig> rig(new DdsRig());
   auto bus = DdsBus::create(options);
   if (!bus) return Error{bus.error()};
@@ -83,25 +105,6 @@ Result<std::unique_ptr<DdsRig>> DdsRig::create(const DdsOptions& options,
     return Error{"DDS: cannot create the session control / heartbeat endpoints"};
   }
   rig->heartbeat_thread_ = std::thread([r = rig.get()] { r->heartbeatLoop(); });
-
-  // discovery: a bike (crank writer), a stimulator (command reader) and its first status
-  const auto deadline = std::chrono::steady_clock::now() + discovery_timeout;
-  while (true) {
-    const DdsDiscovery d = rig->discovery();
-    // the peer's heartbeat too: its role decides whether a rest takes real time
-    const bool ready = d.crank_writers_alive > 0 && d.stimulators > 0 && !d.peer_role.empty() &&
-                       rig->stimulator_->deviceFault() != "stimulator not responding";
-    if (ready) break;
-    if (std::chrono::steady_clock::now() > deadline) {
-      return Error{"DDS: no rig answered on domain " + std::to_string(options.domain) + " within " +
-                   std::to_string(discovery_timeout.count()) + " ms (crank writers " +
-                   std::to_string(d.crank_writers_alive) + ", stimulators " +
-                   std::to_string(d.stimulators) + ", status " +
-                   (rig->stimulator_->latestStatus() ? "stale" : "none") + ", heartbeat " +
-                   (d.peer_role.empty() ? "none" : d.peer_role) + ")"};
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds{10});
-  }
   return rig;
 }
 
@@ -220,9 +223,21 @@ DdsDiscovery DdsRig::discovery() const {
   d.crank_writers_alive = s.alive_writers;
   d.stimulators = stimulator_->matchedCommandReaders();
   d.stimulator_status_writers = stimulator_->matchedStatusWriters();
-  if (const auto beat = heartbeat_listener_->latest.load())
+  if (const auto beat = heartbeat_listener_->latest.load()) {
     d.peer_role = beat->sample.sender_role();
+    d.heartbeat_age_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - beat->arrived).count();
+  }
+  d.stimulator_responding = stimulator_->latestStatus().has_value() &&
+                            stimulator_->deviceFault() != "stimulator not responding";
   return d;
+}
+
+bool DdsRig::discovered() const {
+  // the peer's heartbeat too: its role decides whether a rest takes real time
+  const DdsDiscovery d = discovery();
+  return d.crank_writers_alive > 0 && d.stimulators > 0 && !d.peer_role.empty() &&
+         d.stimulator_responding;
 }
 
 std::string DdsRig::describe() const {

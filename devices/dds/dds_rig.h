@@ -32,7 +32,9 @@ struct DdsDiscovery {
   int crank_writers_alive = 0;
   int stimulators = 0;  // stimulation command readers matched
   int stimulator_status_writers = 0;
-  std::string peer_role;  // the newest heartbeat's sender_role ("bike-sim"), or ""
+  std::string peer_role;               // the newest heartbeat's sender_role ("bike-sim"), or ""
+  double heartbeat_age_s = -1.0;       // since the newest heartbeat of the rig's side; -1: none yet
+  bool stimulator_responding = false;  // its status arrived within the status deadline
 };
 
 class DdsRig final : public session::SessionRig {
@@ -43,6 +45,10 @@ class DdsRig final : public session::SessionRig {
   static Result<std::unique_ptr<DdsRig>> create(const DdsOptions& options,
                                                 const SafetyLimits& limits,
                                                 std::chrono::milliseconds discovery_timeout);
+  // The same rig without waiting: discovery goes on in the background (a UI polls
+  // discovery() and discovered() until the rig answers).
+  static Result<std::unique_ptr<DdsRig>> open(const DdsOptions& options,
+                                              const SafetyLimits& limits);
   ~DdsRig() override;
   DdsRig(const DdsRig&) = delete;
   DdsRig& operator=(const DdsRig&) = delete;
@@ -53,7 +59,11 @@ class DdsRig final : public session::SessionRig {
   bool clearSafetyStop() override;
   std::string describe() const override;
 
+  // Any thread (what the listeners stored; never blocks on the bus).
   DdsDiscovery discovery() const;
+  // create()'s condition: a live crank writer, a stimulator with a fresh status and a
+  // heartbeat of the rig's side.
+  bool discovered() const;
   // Publishes an emergency stop on the bus and latches the layer (a UI button).
   void emergencyStop();
   SafetyLayer& safety() { return *safety_; }
