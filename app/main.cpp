@@ -17,6 +17,7 @@
 #include "exit_codes.h"
 #include "headless_command.h"
 #include "png_export.h"
+#include "resource_paths.h"
 #include "simulate_command.h"
 #include "study_command.h"
 #include "therapist/therapist_main.h"
@@ -39,7 +40,8 @@ int main(int argc, char** argv) {
       QApplication app(argc, argv);
       QCoreApplication::setApplicationName("fescycle");
       QCoreApplication::setApplicationVersion(FES_VERSION);
-      return fes::ui::runWizard(QCoreApplication::arguments());
+      return fes::ui::runWizard(QCoreApplication::arguments(),
+                                QString::fromStdString(fes::app::resourcesDir()));
     }
   }
   // the headless job renders PNG plots, which needs a (offscreen) QGuiApplication; the

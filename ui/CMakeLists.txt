@@ -7,5 +7,5 @@ file(GLOB FES_UI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp
 add_library(fescycle_ui STATIC ${FES_UI_SOURCES})
 set_target_properties(fescycle_ui PROPERTIES AUTOMOC ON)
 target_include_directories(fescycle_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fescycle_ui PUBLIC fescycle_devices fescycle_engine Qt6::Widgets
+target_link_libraries(fescycle_ui PUBLIC fescycle_dds fescycle_devices fescycle_engine Qt6::Widgets
                       Qt6::Charts Qt6::Svg PRIVATE fes_warnings)

@@ -36,7 +36,7 @@ bool wantsGui(const QStringList& arguments) {
   return displayAvailable();
 }
 
-int runWizard(const QStringList& arguments) {
+int runWizard(const QStringList& arguments, const QString& resources_dir) {
   QCommandLineParser parser;
   parser.setApplicationDescription("FES Cycle setup wizard");
   const QCommandLineOption gui("gui", "Open the setup wizard (even without a detected display).");
@@ -60,6 +60,7 @@ int runWizard(const QStringList& arguments) {
   WizardConfig options;
   options.projects_dir = parser.value(projects);
   options.test_budget = parser.isSet(budget) || testBudgetFromEnvironment();
+  options.resources_dir = resources_dir;
   bool seed_ok = false;
   options.seed = parser.value(seed).toULongLong(&seed_ok);
   if (!seed_ok) {

@@ -14,6 +14,7 @@ bool isGuiOption(const QString& argument);
 // True for `--gui`, or for no arguments but GUI options when a display exists.
 bool wantsGui(const QStringList& arguments);
 // Runs the wizard under the running QApplication (creates none). Exit code.
-int runWizard(const QStringList& arguments);
+// `resources_dir`: the shipped resources (the device bus's default profile).
+int runWizard(const QStringList& arguments, const QString& resources_dir = {});
 
 }  // namespace fes::ui

@@ -1,5 +1,6 @@
 #include "wizard/rig_page.h"
 
+#include <QFileDialog>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
@@ -52,17 +53,58 @@ RigPage::RigPage(WizardState& state, QWidget* parent) : WizardPage(state, parent
   seed_label->setBuddy(seed_);
   cyclist_row->addRow(cyclist_label, cyclist_);
   cyclist_row->addRow(seed_label, seed_);
-  rl->addLayout(cyclist_row);
+  // the chosen backend's own settings below the choices: the virtual cyclist's, or the bus's
+  virtual_settings_ = new QWidget(rig_box);
+  auto* vl = new QVBoxLayout(virtual_settings_);
+  vl->setContentsMargins(0, 0, 0, 0);
+  vl->addLayout(cyclist_row);
   real_time_ = new QCheckBox(tr("Sessions in &real time (untick for a fast rehearsal)"), rig_box);
   real_time_->setChecked(!state_.options().test_budget);
   real_time_->setAccessibleName(tr("Sessions in real time"));
-  rl->addWidget(real_time_);
-  rl->addWidget(makeText("<small>" +
+  vl->addWidget(real_time_);
+  vl->addWidget(makeText("<small>" +
                              tr("The virtual cyclist is a simulated person whose muscles "
                                 "differ from your model, so you can rehearse every step "
                                 "safely.") +
                              "</small>",
                          rig_box));
+  rl->addWidget(virtual_settings_);
+  // the devices on the bus: where they answer, and whether they do (polled, never pushed
+  // by a DDS listener)
+  dds_box_ = new QWidget(rig_box);
+  auto* dl = new QFormLayout(dds_box_);
+  dl->setContentsMargins(0, 0, 0, 0);
+  dds_domain_ = new QSpinBox(dds_box_);
+  dds_domain_->setRange(0, devices::kMaxDdsDomain);
+  dds_domain_->setValue(0);
+  dds_domain_->setAccessibleName(tr("DDS domain"));
+  dds_domain_->setToolTip(
+      tr("The number the bike and the stimulator were started with "
+         "(--domain); 0 unless your rig says otherwise."));
+  auto* domain_label = new QLabel(tr("&Domain"), dds_box_);
+  domain_label->setBuddy(dds_domain_);
+  dds_profile_ = new QLineEdit(dds_box_);
+  dds_profile_->setPlaceholderText(tr("built in: this computer only"));
+  dds_profile_->setAccessibleName(tr("DDS profile file"));
+  dds_profile_->setToolTip(
+      tr("Optional: a Fast DDS XML profile, e.g. resources/dds/lan.xml "
+         "for a bike on another computer of your network."));
+  dds_browse_ = new QPushButton(tr("Bro&wse..."), dds_box_);
+  dds_browse_->setAccessibleName(tr("Choose a DDS profile file"));
+  auto* profile_row = new QHBoxLayout();
+  profile_row->addWidget(dds_profile_, 1);
+  profile_row->addWidget(dds_browse_);
+  auto* profile_label = new QLabel(tr("&Profile"), dds_box_);
+  profile_label->setBuddy(dds_profile_);
+  dds_status_ = makeText({}, dds_box_);
+  dds_status_->setAccessibleName(tr("Devices found on the bus"));
+  dds_missing_ = makeText({}, dds_box_);
+  dds_missing_->setAccessibleName(tr("What is missing on the bus"));
+  dl->addRow(domain_label, dds_domain_);
+  dl->addRow(profile_label, profile_row);
+  dl->addRow(dds_status_);
+  dl->addRow(dds_missing_);
+  rl->addWidget(dds_box_);
   left->addWidget(rig_box);
   auto* pulse_box = new QGroupBox(tr("Pulses (all channels)"), this);
   auto* pf = new QFormLayout(pulse_box);
@@ -133,6 +175,19 @@ RigPage::RigPage(WizardState& state, QWidget* parent) : WizardPage(state, parent
   layout->addLayout(right, 1);
   applyControlSizes(this);
 
+  discovery_timer_.setInterval(kDiscoveryPoll_ms);
+  connect(&discovery_timer_, &QTimer::timeout, this, &RigPage::pollDiscovery);
+  for (QRadioButton* b : backends_) {
+    connect(b, &QRadioButton::toggled, this, [this](bool on) {
+      if (on) backendChanged();
+    });
+  }
+  connect(dds_browse_, &QPushButton::clicked, this, [this] {
+    const QString file =
+        QFileDialog::getOpenFileName(this, tr("DDS profile"), {}, tr("Fast DDS profiles (*.xml)"));
+    if (!file.isEmpty()) dds_profile_->setText(file);
+  });
+  backendChanged();
   connect(cyclist_, &QComboBox::currentIndexChanged, this,
           [this] { seed_->setEnabled(cyclist_->currentData().toString() == "seed"); });
   connect(&state_, &WizardState::workFinished, this,
@@ -157,7 +212,77 @@ RigChoice RigPage::choice() const {
   c.stimulation.pulse_width_us = pulse_width_->value();
   c.stimulation.frequency_Hz = frequency_->value();
   c.real_time = real_time_->isChecked();
+  c.dds_domain = dds_domain_->value();
+  c.dds_profile = dds_profile_->text().trimmed().toStdString();
   return c;
+}
+
+QRadioButton* RigPage::backendButton(const QString& id) const {
+  for (QRadioButton* b : backends_) {
+    if (b->objectName() == id) return b;
+  }
+  return nullptr;
+}
+
+bool RigPage::ddsChosen() const {
+  const QRadioButton* dds = backendButton("dds");
+  return dds && dds->isChecked();
+}
+
+void RigPage::backendChanged() {
+  const bool dds = ddsChosen();
+  cyclist_->setEnabled(!dds);
+  seed_->setEnabled(!dds && cyclist_->currentData().toString() == "seed");
+  real_time_->setEnabled(!dds);  // devices ride in real time
+  virtual_settings_->setVisible(!dds);
+  dds_box_->setVisible(dds);
+  dds_ready_ = false;
+  if (!dds) {
+    dds_status_->clear();
+    dds_missing_->clear();
+  }
+  if (isVisible()) pollDiscovery();
+  emit completeChanged();
+}
+
+void RigPage::pollDiscovery() {
+  if (!ddsChosen()) {
+    state_.closeDdsRig();  // not on the bus for nothing
+    if (dds_ready_) {
+      dds_ready_ = false;
+      emit completeChanged();
+    }
+    return;
+  }
+  QString error;
+  const auto rig = state_.busy() ? std::dynamic_pointer_cast<DdsWizardRig>(state_.rig())
+                                 : state_.ddsRig(choice(), &error);
+  bool ready = false;
+  if (!rig) {
+    dds_status_->clear();
+    dds_missing_->setText(error);
+  } else {
+    const DdsDiscoveryStatus status = rig->discoveryStatus();
+    ready = status.ready();
+    dds_status_->setText(status.text);
+    dds_missing_->setText(ready ? tr("Both devices answer: you can go on.")
+                                : "<b>" + status.missing + "</b>");
+  }
+  if (ready != dds_ready_) {
+    dds_ready_ = ready;
+    emit completeChanged();
+  }
+}
+
+void RigPage::showEvent(QShowEvent* event) {
+  WizardPage::showEvent(event);
+  pollDiscovery();
+  discovery_timer_.start();
+}
+
+void RigPage::hideEvent(QHideEvent* event) {
+  discovery_timer_.stop();
+  WizardPage::hideEvent(event);
 }
 
 void RigPage::enableChannels() {
@@ -188,6 +313,12 @@ void RigPage::initializePage() {
   pulse_width_->setValue(chosen.stimulation.pulse_width_us);
   frequency_->setValue(chosen.stimulation.frequency_Hz);
   real_time_->setChecked(chosen.real_time);
+  dds_domain_->setValue(chosen.dds_domain);
+  dds_profile_->setText(QString::fromStdString(chosen.dds_profile));
+  if (QRadioButton* b = backendButton(QString::fromStdString(chosen.backend));
+      b && b->isEnabled()) {
+    b->setChecked(true);
+  }
   const project::NextStage n = state_.next();
   const bool fixed = (n.stage == project::StageId::session && n.session_ordinal > 1) ||
                      n.stage == project::StageId::finetuning ||
@@ -218,7 +349,7 @@ void RigPage::testRamp(int channel) {
   });
 }
 
-bool RigPage::isComplete() const { return !state_.busy(); }
+bool RigPage::isComplete() const { return !state_.busy() && (!ddsChosen() || dds_ready_); }
 
 bool RigPage::validatePage() {
   QString error;

@@ -1,16 +1,19 @@
 #pragma once
 // 5. Rig and stimulation: which rig the sessions ride on (the virtual cyclist for a
-// rehearsal; real devices are listed, not yet available), and per channel the maximum
-// current, with the pulse width and frequency, all inside the safety limits (the spin
-// boxes cannot go beyond them). A test ramp per channel on the rig, with the emergency
-// stop armed.
+// rehearsal, or the devices on the Fast DDS bus: domain, optional profile file, and their
+// discovery polled on a QTimer every 250 ms while the page is shown; Next only once the
+// crank sensor and the stimulator answer), and per channel the maximum current, with the
+// pulse width and frequency, all inside the safety limits (the spin boxes cannot go beyond
+// them). A test ramp per channel on the rig, with the emergency stop armed.
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QRadioButton>
 #include <QSpinBox>
+#include <QTimer>
 #include <array>
 
 #include "wizard/wizard_page.h"
@@ -31,10 +34,25 @@ class RigPage final : public WizardPage {
   QDoubleSpinBox* currentBox(int channel) const { return current_[static_cast<size_t>(channel)]; }
   QPushButton* rampButton(int channel) const { return ramp_[static_cast<size_t>(channel)]; }
   QLabel* statusLabel() const { return status_; }
+  QRadioButton* backendButton(const QString& id) const;
+  QSpinBox* ddsDomainBox() const { return dds_domain_; }
+  QLineEdit* ddsProfileEdit() const { return dds_profile_; }
+  QLabel* ddsStatusLabel() const { return dds_status_; }
+  QLabel* ddsMissingLabel() const { return dds_missing_; }
+  // the discovery poll's period while the page is shown
+  static constexpr int kDiscoveryPoll_ms = 250;
+  // one poll now (the timer's slot)
+  void pollDiscovery();
+
+ protected:
+  void showEvent(QShowEvent* event) override;
+  void hideEvent(QHideEvent* event) override;
 
  private:
   void testRamp(int channel);
   void enableChannels();
+  void backendChanged();
+  [[nodiscard]] bool ddsChosen() const;
 
   std::vector<QRadioButton*> backends_;
   QComboBox* cyclist_ = nullptr;
@@ -46,6 +64,15 @@ class RigPage final : public WizardPage {
   QDoubleSpinBox* frequency_ = nullptr;
   QLabel* limits_ = nullptr;
   QLabel* status_ = nullptr;
+  QWidget* virtual_settings_ = nullptr;  // the cyclist, its seed, the pace
+  QWidget* dds_box_ = nullptr;           // the bus's domain, profile and discovery
+  QSpinBox* dds_domain_ = nullptr;
+  QLineEdit* dds_profile_ = nullptr;
+  QPushButton* dds_browse_ = nullptr;
+  QLabel* dds_status_ = nullptr;
+  QLabel* dds_missing_ = nullptr;
+  QTimer discovery_timer_;
+  bool dds_ready_ = false;
 };
 
 }  // namespace fes::ui

@@ -107,7 +107,21 @@ SessionsPage::SessionsPage(WizardState& state, QWidget* parent) : WizardPage(sta
           }
         }
         refresh();
-        if (ok && !cancelled) showSession(ridden);
+        if (ok && !cancelled) {
+          showSession(ridden);
+          // kept, but ended early by the safety layer (a lost bike, a stale crank sensor)
+          const pipeline::PipelineResult r = state_.result();
+          if (ridden >= 1 && ridden <= static_cast<int>(r.sessions.size())) {
+            const auto& rec = r.sessions[static_cast<size_t>(ridden - 1)].recording;
+            if (rec.stopped_by_safety) {
+              status_->setText(tr("Session %1 was stopped by the safety layer: %2. Stimulation "
+                                  "is off. What was ridden until then is kept; check the "
+                                  "devices on the Rig page before the next session.")
+                                   .arg(ridden)
+                                   .arg(QString::fromStdString(rec.stop_reason)));
+            }
+          }
+        }
         emit completeChanged();
       });
   connect(&state_, &WizardState::emergencyStopChanged, this, [this] { refresh(); });
@@ -135,7 +149,10 @@ void SessionsPage::initializePage() {
     if (plan) plan_ = std::move(plan).value();
   }
   table_->setRowCount(static_cast<int>(plan_.size()));
-  if (auto rig = state_.rig()) fast_->setChecked(!rig->realTime());
+  if (auto rig = state_.rig()) {
+    fast_->setChecked(!rig->realTime());
+    fast_->setEnabled(rig->isVirtual());  // devices ride in real time
+  }
   rest_left_ = 0;
   refresh();
   const project::NextStage next = state_.next();

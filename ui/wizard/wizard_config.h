@@ -20,6 +20,8 @@ struct WizardConfig {
   QString projects_dir;      // *.fescycle rider projects
   bool test_budget = false;  // the reduced budget above
   std::uint64_t seed = 1;    // the method's seed (as --headless --seed)
+  // the shipped resources (resources/dds/loopback.xml: the bus's default profile)
+  QString resources_dir;
 };
 
 // True when FESCYCLE_TEST_BUDGET is set to a non-empty value other than "0".

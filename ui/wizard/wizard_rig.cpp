@@ -55,12 +55,17 @@ std::vector<RigBackend> rigBackends() {
        QT_TRANSLATE_NOOP("fes::ui::RigPage",
                          "Virtual cyclist (rehearsal, no stimulation of a person)"),
        true, ""},
+      {"dds",
+       QT_TRANSLATE_NOOP("fes::ui::RigPage",
+                         "Devices on the bus (Fast DDS): crank sensor and stimulator"),
+       true, ""},
       {"devices",
-       QT_TRANSLATE_NOOP("fes::ui::RigPage", "Real devices: crank sensor and stimulator (coming)"),
+       QT_TRANSLATE_NOOP("fes::ui::RigPage",
+                         "A stimulator on this computer's serial port, without the bus (coming)"),
        false,
        QT_TRANSLATE_NOOP("fes::ui::RigPage",
-                         "Device backends (Fast DDS, RehaStim1 serial) are not part of this "
-                         "version yet.")},
+                         "Not part of this version: start fescycle-stim-bridge for the "
+                         "RehaStim1 and choose the devices on the bus.")},
   };
 }
 

@@ -1,8 +1,8 @@
 #pragma once
-// The rig the wizard rides sessions on. Today: the virtual cyclist, paced to the wall
-// clock. A device backend (Fast DDS bike + stimulator, RehaStim1 serial) plugs in by
-// implementing WizardRig and adding a RigBackend to rigBackends(): the Rig page lists the
-// backends, and the rest of the wizard only sees this interface.
+// The rig the wizard rides sessions on: the virtual cyclist, paced to the wall clock, or
+// the devices on the Fast DDS bus (DdsWizardRig, dds_wizard_rig.h). A device backend plugs
+// in by implementing WizardRig and adding a RigBackend to rigBackends(): the Rig page lists
+// the backends, and the rest of the wizard only sees this interface.
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -24,7 +24,8 @@ class WizardRig : public session::SessionRig {
   // The rig's safety layer: every stimulation passes it; emergencyStop() is callable from
   // any thread (the GUI thread calls it directly, never through the worker's queue).
   virtual devices::SafetyLayer& safety() = 0;
-  void emergencyStop() { safety().emergencyStop(); }
+  // The layer's latch first, always; a bus rig then also tells the devices (DdsWizardRig).
+  virtual void emergencyStop() { safety().emergencyStop(); }
   // Sessions in real time (the wall clock paces the ride) or as fast as possible (a
   // rehearsal on the virtual cyclist). Real devices are always real time.
   virtual void setRealTime(bool real_time) = 0;
@@ -83,7 +84,7 @@ class PacedVirtualRig final : public WizardRig {
 
 // One choice on the Rig page.
 struct RigBackend {
-  std::string id;          // "virtual", later "dds", "rehastim1"
+  std::string id;          // "virtual", "dds"; "devices" (a serial stimulator, not yet)
   std::string label;       // shown (translated by the page)
   bool available = false;  // false: listed, greyed out ("coming")
   std::string why_not;     // shown when unavailable

@@ -187,6 +187,11 @@ std::shared_ptr<WizardRig> WizardState::buildRig(const RigChoice& choice, QStrin
     *error = tr("There is no measured setup yet.");
     return nullptr;
   }
+  if (choice.backend == "dds") {
+    // the bus answers only after discovery: the Rig page opens it and waits (ddsRig())
+    *error = tr("Choose the devices on the bus on the Rig page; they answer there.");
+    return nullptr;
+  }
   if (choice.backend != "virtual") {
     *error = tr("Real devices are not available in this version.");
     return nullptr;
@@ -204,6 +209,8 @@ std::shared_ptr<WizardRig> WizardState::buildRig(const RigChoice& choice, QStrin
 RigChoice WizardState::runRigChoice() const {
   RigChoice c;
   c.real_time = real_time_;
+  c.dds_domain = dds_domain_;
+  c.dds_profile = dds_profile_;
   const auto s = settings();
   if (!s) return c;
   const std::string& spec = s->rig_spec;
@@ -232,8 +239,24 @@ bool WizardState::setRigChoice(const RigChoice& choice, QString* error) {
                     rig_choice_->cyclist == choice.cyclist &&
                     rig_choice_->stimulation.max_current_mA == choice.stimulation.max_current_mA &&
                     rig_choice_->stimulation.pulse_width_us == choice.stimulation.pulse_width_us &&
-                    rig_choice_->stimulation.frequency_Hz == choice.stimulation.frequency_Hz;
-  std::shared_ptr<WizardRig> rig = same ? rig_ : buildRig(choice, error);
+                    rig_choice_->stimulation.frequency_Hz == choice.stimulation.frequency_Hz &&
+                    rig_choice_->dds_domain == choice.dds_domain &&
+                    rig_choice_->dds_profile == choice.dds_profile;
+  std::shared_ptr<WizardRig> rig;
+  if (same) {
+    rig = rig_;
+  } else if (choice.backend == "dds") {
+    // the open bus rig, once both devices answer (the Rig page enables Next only then)
+    auto dds = ddsRig(choice, error);
+    if (!dds) return false;
+    if (const DdsDiscoveryStatus status = dds->discoveryStatus(); !status.ready()) {
+      *error = status.missing;
+      return false;
+    }
+    rig = dds;
+  } else {
+    rig = buildRig(choice, error);
+  }
   if (!rig) return false;
   project::RunSettings wanted = *current;
   wanted.rig_spec = rigSpecOf(choice);
@@ -243,7 +266,55 @@ bool WizardState::setRigChoice(const RigChoice& choice, QString* error) {
   rig_ = std::move(rig);
   rig_choice_ = choice;
   real_time_ = choice.real_time;
+  dds_domain_ = choice.dds_domain;
+  dds_profile_ = choice.dds_profile;
+  if (choice.backend != "dds") closeDdsRig();
   return true;
+}
+
+std::shared_ptr<DdsWizardRig> WizardState::ddsRig(const RigChoice& choice, QString* error) {
+  devices::DdsOptions options;
+  const std::optional<std::string> profile =
+      choice.dds_profile.empty() ? std::nullopt : std::optional<std::string>(choice.dds_profile);
+  if (const std::string e =
+          devices::parseDdsOptions(std::to_string(choice.dds_domain), profile,
+                                   options_.resources_dir.toStdString(), &options);
+      !e.empty()) {
+    *error = tr("The DDS settings are not usable: %1").arg(QString::fromStdString(e));
+    return nullptr;
+  }
+  const session::StimulationSettings& st = choice.stimulation;
+  if (dds_rig_ && dds_rig_->options().domain == options.domain &&
+      dds_rig_->options().profile_path == options.profile_path &&
+      dds_stimulation_.max_current_mA == st.max_current_mA &&
+      dds_stimulation_.pulse_width_us == st.pulse_width_us &&
+      dds_stimulation_.frequency_Hz == st.frequency_Hz) {
+    return dds_rig_;
+  }
+  // a new address or new limits: a new participant (the layer's limits are fixed); never
+  // while the old one is riding
+  if (busy() && dds_rig_ && rig_ == dds_rig_) {
+    *error = tr("Wait until the current work has finished.");
+    return nullptr;
+  }
+  closeDdsRig();
+  if (rig_ && rig_ == dds_rig_) {
+    rig_.reset();
+    rig_choice_.reset();
+  }
+  dds_rig_.reset();  // leave the bus before joining it again
+  auto opened = DdsWizardRig::open(options, limitsFor(choice));
+  if (!opened) {
+    *error = QString::fromStdString(opened.error());
+    return nullptr;
+  }
+  dds_rig_ = std::shared_ptr<DdsWizardRig>(std::move(opened).value());
+  dds_stimulation_ = st;
+  return dds_rig_;
+}
+
+void WizardState::closeDdsRig() {
+  if (dds_rig_ && rig_ != dds_rig_) dds_rig_.reset();
 }
 
 void WizardState::loadRigChoice() {

@@ -12,6 +12,7 @@
 #include "pipeline/pipeline.h"
 #include "project/rider_project.h"
 #include "project/stages.h"
+#include "wizard/dds_wizard_rig.h"
 #include "wizard/stage_worker.h"
 #include "wizard/wizard_config.h"
 #include "wizard/wizard_rig.h"
@@ -26,6 +27,10 @@ struct RigChoice {
   std::string cyclist = "typical";  // profile or seed
   session::StimulationSettings stimulation;
   bool real_time = true;
+  // the devices on the bus ("dds"): where they answer; like the pace, this window's only
+  // (the run's rig_spec says "device:dds", as --headless --devices dds)
+  int dds_domain = 0;
+  std::string dds_profile;  // a Fast DDS XML file; "" = the shipped loopback profile
   bool operator==(const RigChoice&) const = default;
 };
 // The run's rig_spec of a choice: the cyclist for the virtual rig, else "device:<backend>".
@@ -67,6 +72,12 @@ class WizardState : public QObject {
   // session 1 has been ridden with other ones) and builds the rig.
   bool setRigChoice(const RigChoice& choice, QString* error);
   std::shared_ptr<WizardRig> rig() const { return rig_; }
+  // The devices on the bus for a "dds" choice (the Rig page polls its discovery): the open
+  // one when its domain, profile and stimulation are the choice's, else a new one, opened
+  // without waiting. Null with the reason (a bad profile file) in *error.
+  std::shared_ptr<DdsWizardRig> ddsRig(const RigChoice& choice, QString* error);
+  // Leaves the bus (the Rig page's choice is no longer "dds"), unless the sessions ride on it.
+  void closeDdsRig();
   // The limits the safety layer enforces for a choice: the device's, with each channel's
   // current capped at the maximum the user set for it.
   static devices::SafetyLimits limitsFor(const RigChoice& choice);
@@ -106,6 +117,10 @@ class WizardState : public QObject {
   std::optional<project::RiderProject> project_;
   std::optional<RigChoice> rig_choice_;
   bool real_time_ = true;  // the pace of the sessions, this window's only
+  int dds_domain_ = 0;     // the bus's address, this window's only
+  std::string dds_profile_;
+  std::shared_ptr<DdsWizardRig> dds_rig_;         // opened for the Rig page's "dds" choice
+  session::StimulationSettings dds_stimulation_;  // what dds_rig_'s limits were made from
   std::shared_ptr<WizardRig> rig_;
   QThread thread_;
   StageWorker* worker_ = nullptr;
