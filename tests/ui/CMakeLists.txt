@@ -27,3 +27,12 @@ if(TARGET test_wizard_killed)
   target_compile_definitions(test_wizard_killed PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
   add_dependencies(test_wizard_killed fescycle)
 endif()
+
+# test_wizard_dds_rig runs the bike simulator (`fescycle-bike-sim`) as a child on its own DDS
+# domain and rides the wizard's sessions on it.
+if(TARGET test_wizard_dds_rig)
+  target_compile_definitions(test_wizard_dds_rig PRIVATE
+    FES_BIKE_SIM_BIN="$<TARGET_FILE:fescycle-bike-sim>")
+  add_dependencies(test_wizard_dds_rig fescycle-bike-sim)
+  set_tests_properties(test_wizard_dds_rig PROPERTIES TIMEOUT 120 LABELS dds)
+endif()
