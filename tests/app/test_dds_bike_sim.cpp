@@ -23,6 +23,7 @@
 
 #include "../support/child_process.h"
 #include "../support/dds_domains.h"
+#include "../support/dds_loopback.h"
 #include "dds/bus_messages.h"
 #include "dds/dds_bus.h"
 #include "dds/dds_crank_sensor.h"
@@ -35,22 +36,14 @@ namespace {
 namespace fs = std::filesystem;
 using namespace fes;
 using Clock = std::chrono::steady_clock;
+using fes::testing::loopbackDdsOptions;
+using fes::testing::msBetween;
+using fes::testing::waitFor;
 using std::chrono::milliseconds;
-
-double msBetween(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 // a distinct domain per test and per test process (ctest runs tests in parallel)
 int domainFor(int test_index) {
   return fes::testing::ddsDomainFor(fes::testing::kBikeSimDomains, test_index);
-}
-
-devices::DdsOptions optionsFor(int domain) {
-  devices::DdsOptions o;
-  o.domain = domain;
-  o.profile_path = std::string(FES_RESOURCES_DIR) + "/dds/loopback.xml";
-  return o;
 }
 
 // The bike simulator's command line on `domain` (run as a fes::testing::ChildProcess);
@@ -115,7 +108,8 @@ session::StimulationCommand stimulatingCommand() {
 std::unique_ptr<devices::DdsRig> makeRig(int domain) {
   auto limits = devices::limitsFromSettings(testSettings(), "test settings");
   EXPECT_TRUE(limits) << limits.error();
-  auto rig = devices::DdsRig::create(optionsFor(domain), limits.value(), milliseconds{8000});
+  auto rig =
+      devices::DdsRig::create(loopbackDdsOptions(domain), limits.value(), milliseconds{8000});
   EXPECT_TRUE(rig) << rig.error();
   return rig ? std::move(rig).value() : nullptr;
 }
@@ -126,16 +120,6 @@ bool bikeStimulates(devices::DdsStimulator& stimulator) {
 }
 
 // until `done` or the timeout; true when done
-template <typename Done>
-bool waitFor(Done&& done, milliseconds timeout, milliseconds poll = milliseconds{1}) {
-  const auto deadline = Clock::now() + timeout;
-  while (!done()) {
-    if (Clock::now() > deadline) return false;
-    std::this_thread::sleep_for(poll);
-  }
-  return true;
-}
-
 // Sends the command every 25 ms through the session's port (the safety layer) until
 // `stop` is true or the layer refuses; returns when it stopped sending.
 template <typename Stop>
@@ -234,7 +218,7 @@ TEST_F(DdsBikeSim, AFrozenControllerIsStoppedByTheBikeItself) {
   fes::testing::ChildProcess bike(bikeSimArgs(domain, {}));
   // the controller as a raw command stream, with no safety layer or watchdog of its own
   // on this side (a whole controller process frozen): only the bike can stop it
-  auto bus = devices::DdsBus::create(optionsFor(domain));
+  auto bus = devices::DdsBus::create(loopbackDdsOptions(domain));
   ASSERT_TRUE(bus) << bus.error();
   auto stimulator = devices::DdsStimulator::create(*bus.value());
   ASSERT_TRUE(stimulator) << stimulator.error();
@@ -273,7 +257,7 @@ TEST_F(DdsBikeSim, AnEmergencyStopOnTheBusTurnsStimulationOff) {
   auto rig = makeRig(domain);
   ASSERT_NE(rig, nullptr);
   // the operator's e-stop button: another participant on the bus
-  auto button_bus = devices::DdsBus::create(optionsFor(domain));
+  auto button_bus = devices::DdsBus::create(loopbackDdsOptions(domain));
   ASSERT_TRUE(button_bus) << button_bus.error();
   auto* button = button_bus.value()->createWriter(devices::BusTopic::session_control);
   ASSERT_NE(button, nullptr);

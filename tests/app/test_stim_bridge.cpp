@@ -27,6 +27,7 @@
 
 #include "../support/child_process.h"
 #include "../support/dds_domains.h"
+#include "../support/dds_loopback.h"
 #include "dds/bus_messages.h"
 #include "dds/dds_bus.h"
 #include "dds/dds_stimulator.h"
@@ -42,22 +43,14 @@ using fes::testing::ChildOutput;
 using fes::testing::ChildProcess;
 using fes::testing::FakeRehaStim;
 using Clock = std::chrono::steady_clock;
+using fes::testing::loopbackDdsOptions;
+using fes::testing::msBetween;
+using fes::testing::waitFor;
 using std::chrono::milliseconds;
-
-double msBetween(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
 
 // a distinct domain per test and per test process (ctest runs tests in parallel)
 int domainFor(int test_index) {
   return fes::testing::ddsDomainFor(fes::testing::kStimBridgeDomains, test_index);
-}
-
-devices::DdsOptions optionsFor(int domain) {
-  devices::DdsOptions o;
-  o.domain = domain;
-  o.profile_path = std::string(FES_RESOURCES_DIR) + "/dds/loopback.xml";
-  return o;
 }
 
 std::vector<std::string> bridgeArgs(const std::string& port, int domain,
@@ -77,16 +70,6 @@ session::StimulationCommand quadricepsCommand(double current_mA = 41.0) {
   c.channels[session::channelOf(1, MuscleGroup::quadriceps)] = {current_mA, 250.0};
   c.frequency_Hz = 40.0;
   return c;
-}
-
-template <typename Done>
-bool waitFor(Done&& done, milliseconds timeout, milliseconds poll = milliseconds{1}) {
-  const auto deadline = Clock::now() + timeout;
-  while (!done()) {
-    if (Clock::now() > deadline) return false;
-    std::this_thread::sleep_for(poll);
-  }
-  return true;
 }
 
 // the first stop byte the fake received at or after `from`
@@ -119,7 +102,7 @@ struct Controller {
   std::uint32_t control_number = 0;
 
   explicit Controller(int domain) {
-    auto b = devices::DdsBus::create(optionsFor(domain));
+    auto b = devices::DdsBus::create(loopbackDdsOptions(domain));
     EXPECT_TRUE(b) << b.error();
     if (!b) return;
     bus = std::move(b).value();
@@ -175,7 +158,7 @@ struct Controller {
 class StatusWatcher final : public eprosima::fastdds::dds::DataReaderListener {
  public:
   explicit StatusWatcher(int domain) {
-    auto b = devices::DdsBus::create(optionsFor(domain));
+    auto b = devices::DdsBus::create(loopbackDdsOptions(domain));
     EXPECT_TRUE(b) << b.error();
     if (!b) return;
     bus_ = std::move(b).value();
