@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "rehastim/rehastim_stimulator.h"
 #include "rehastim/sciencemode1_codec.h"
 
 namespace fes::testing {
@@ -151,5 +152,13 @@ class FakeRehaStim {
   std::vector<Received> received_;
   std::vector<std::string> violations_;
 };
+
+// The serial driver's configuration for the fake's port (its defaults otherwise): what the
+// driver's and the bridge core's tests open.
+inline devices::RehaStimConfig configFor(const FakeRehaStim& fake) {
+  devices::RehaStimConfig config;
+  config.port_path = fake.slavePath();
+  return config;
+}
 
 }  // namespace fes::testing

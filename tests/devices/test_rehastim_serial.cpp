@@ -30,23 +30,12 @@
 
 namespace {
 
-namespace sm = fes::devices::sciencemode1;
 namespace session = fes::session;
 using fes::devices::RehaStimConfig;
 using fes::devices::RehaStimPulse;
 using fes::devices::RehaStimStimulator;
 using fes::devices::SerialPort;
-using fes::testing::Answer;
-using fes::testing::FakeRehaStim;
-using fes::testing::ms;
-using Clock = std::chrono::steady_clock;
-using namespace std::chrono_literals;
-
-RehaStimConfig configFor(const FakeRehaStim& fake) {
-  RehaStimConfig config;
-  config.port_path = fake.slavePath();
-  return config;
-}
+using namespace fes::testing;  // the fake, configFor, its Clock, ms, sm and chrono literals
 
 // Right quadriceps 60 mA 300 us, left hamstrings 41 mA 250 us, 40 Hz.
 session::StimulationCommand twoChannels() {

@@ -17,17 +17,11 @@
 
 namespace {
 
-namespace sm = fes::devices::sciencemode1;
 namespace session = fes::session;
-using fes::devices::RehaStimConfig;
 using fes::devices::RehaStimStimulator;
 using fes::devices::StimBridgeConfig;
 using fes::devices::StimBridgeCore;
-using fes::testing::Answer;
-using fes::testing::FakeRehaStim;
-using fes::testing::ms;
-using Clock = std::chrono::steady_clock;
-using namespace std::chrono_literals;
+using namespace fes::testing;  // the fake, configFor, its Clock, ms, sm and chrono literals
 
 session::StimulationCommand quadriceps(double current_mA) {
   session::StimulationCommand c;
@@ -41,9 +35,7 @@ struct Rig {
   std::unique_ptr<RehaStimStimulator> stimulator;
   std::unique_ptr<StimBridgeCore> bridge;
   explicit Rig(StimBridgeConfig config = {}) {
-    RehaStimConfig device;
-    device.port_path = fake.slavePath();
-    auto opened = RehaStimStimulator::open(device);
+    auto opened = RehaStimStimulator::open(configFor(fake));
     EXPECT_TRUE(opened) << opened.error();
     if (!opened) return;
     stimulator = std::move(opened).value();
