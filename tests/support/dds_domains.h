@@ -22,8 +22,7 @@ inline constexpr DdsDomainRange kStimBridgeDomains{1, 96, 8};     // test_stim_b
 inline constexpr DdsDomainRange kForeignReaderDomains{97, 1, 1};  // test_dds_foreign_reader
 inline constexpr DdsDomainRange kDdsStudyDomains{98, 2, 1};       // test_dds_study_headless
 inline constexpr DdsDomainRange kBikeSimDomains{100, 130, 5};     // test_dds_bike_sim
-// tests/ui/test_wizard_dds_rig (its own 230 + pid % 3 until it reads this table)
-inline constexpr DdsDomainRange kWizardDdsRigDomains{230, 3, 1};
+inline constexpr DdsDomainRange kWizardDdsRigDomains{230, 3, 1};  // tests/ui/test_wizard_dds_rig
 
 inline constexpr DdsDomainRange kAllDdsTestDomains[] = {kStimBridgeDomains, kForeignReaderDomains,
                                                         kDdsStudyDomains, kBikeSimDomains,
@@ -46,8 +45,8 @@ static_assert(disjointAndInPortRange(kAllDdsTestDomains,
 
 // The domain of test `test_index` (< range.tests_per_slot) of a file in this process.
 constexpr int ddsDomainFor(const DdsDomainRange& range, int test_index, int pid) {
-  const int slots = range.count / range.tests_per_slot;
-  return range.first + pid % slots * range.tests_per_slot + test_index;
+  const int blocks = range.count / range.tests_per_slot;
+  return range.first + pid % blocks * range.tests_per_slot + test_index;
 }
 inline int ddsDomainFor(const DdsDomainRange& range, int test_index = 0) {
   return ddsDomainFor(range, test_index, static_cast<int>(::getpid()));

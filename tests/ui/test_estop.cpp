@@ -42,14 +42,7 @@ void TestEstop::initTestCase() {
   w_ = openWizard(reducedBudget(dir_.path()));
   connect(w_->state().worker(), &StageWorker::ride, this,
           [this](double time_s, double, double) { ride_time_ = time_s; });
-  w_->welcomePage()->nameEdit()->setText("E-stop Rider");
-  QVERIFY(next(*w_, kMeasurePage));
-  QVERIFY(next(*w_, kModelPage));
-  QVERIFY(waitIdle(*w_));
-  QVERIFY(next(*w_, kTrainPage));
-  w_->trainPage()->startButton()->click();
-  QVERIFY(waitIdle(*w_, 300000));
-  QVERIFY(next(*w_, kRigPage));
+  QVERIFY(trainToTheRigPage(*w_, "E-stop Rider"));
   // real time, so a session lasts its 10 s of wall time and the key lands mid-ride
   w_->rigPage()->realTimeBox()->setChecked(true);
   QVERIFY(next(*w_, kSessionsPage));

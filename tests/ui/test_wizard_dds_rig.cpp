@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/dds_domains.h"
 #include "wizard/dds_wizard_rig.h"
 #include "wizard/rig_page.h"
 #include "wizard/sessions_page.h"
@@ -95,7 +96,7 @@ class TestWizardDdsRig : public QObject {
   std::unique_ptr<SetupWizard> w_;
   BikeSim bike_;
   size_t kept_ = 0;  // sessions stored after the clean one
-  int domain_ = 230 + static_cast<int>(getpid()) % 3;
+  int domain_ = fes::testing::ddsDomainFor(fes::testing::kWizardDdsRigDomains);
   QElapsedTimer wall_;
 };
 
@@ -104,14 +105,7 @@ void TestWizardDdsRig::initTestCase() {
   WizardConfig config = reducedBudget(dir_.path());
   config.resources_dir = FES_RESOURCES_DIR;
   w_ = openWizard(config);
-  w_->welcomePage()->nameEdit()->setText("Bus Rider");
-  QVERIFY(next(*w_, kMeasurePage));
-  QVERIFY(next(*w_, kModelPage));
-  QVERIFY(waitIdle(*w_));
-  QVERIFY(next(*w_, kTrainPage));
-  w_->trainPage()->startButton()->click();
-  QVERIFY(waitIdle(*w_, 300000));
-  QVERIFY(next(*w_, kRigPage));
+  QVERIFY(trainToTheRigPage(*w_, "Bus Rider"));
   std::printf("setup to the Rig page: %.1f s (domain %d)\n",
               static_cast<double>(wall_.elapsed()) / 1e3, domain_);
 }

@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "wizard/setup_wizard.h"
+#include "wizard/train_page.h"
+#include "wizard/welcome_page.h"
 #include "wizard/wizard_config.h"
 
 namespace fes::ui::test {
@@ -61,6 +63,24 @@ inline bool next(SetupWizard& w, int expected) {
   const bool there = QTest::qWaitFor([&] { return w.currentId() == expected; }, 5000);
   QTest::qWait(30);  // the page gives its focus once shown
   return there;
+}
+
+// From the Welcome page to the Rig page for `rider_name`: measurement, the model, and the
+// training on the wizard's budget (up to 5 min). False at the first step that does not get
+// there, which it names on stderr.
+inline bool trainToTheRigPage(SetupWizard& w, const QString& rider_name) {
+  const auto step = [](bool ok, const char* what) {
+    if (!ok) std::fprintf(stderr, "trainToTheRigPage: %s failed\n", what);
+    return ok;
+  };
+  w.welcomePage()->nameEdit()->setText(rider_name);
+  if (!step(next(w, kMeasurePage), "Next to Measure")) return false;
+  if (!step(next(w, kModelPage), "Next to Model")) return false;
+  if (!step(waitIdle(w), "the model")) return false;
+  if (!step(next(w, kTrainPage), "Next to Train")) return false;
+  w.trainPage()->startButton()->click();
+  if (!step(waitIdle(w, 300000), "the training")) return false;
+  return step(next(w, kRigPage), "Next to Rig");
 }
 
 // Event-loop latency: a 10-ms QTimer and how late each tick came.
