@@ -36,17 +36,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace fes;
 using Clock = std::chrono::steady_clock;
-using fes::testing::loopbackDdsOptions;
-using fes::testing::msBetween;
-using fes::testing::waitFor;
 using std::chrono::milliseconds;
+// tests/support: the child process, the domain table, the loopback bus
+using namespace fes::testing;
 
-// a distinct domain per test and per test process (ctest runs tests in parallel)
-int domainFor(int test_index) {
-  return fes::testing::ddsDomainFor(fes::testing::kBikeSimDomains, test_index);
-}
+int domainFor(int test_index) { return ddsDomainFor(kBikeSimDomains, test_index); }
 
-// The bike simulator's command line on `domain` (run as a fes::testing::ChildProcess);
+// The bike simulator's command line on `domain` (run as a ChildProcess);
 // --duration 30 a backstop should the test hang.
 std::vector<std::string> bikeSimArgs(int domain, const std::vector<std::string>& extra) {
   std::vector<std::string> args = {FES_BIKE_SIM_BIN, "--domain", std::to_string(domain),
@@ -136,9 +132,9 @@ Clock::time_point stimulateUntil(devices::DdsRig& rig, Stop&& stop, milliseconds
 
 class DdsBikeSim : public ::testing::Test {
  protected:
-  void SetUp() override { shm_before_ = fes::testing::fastDdsShmEntries(); }
+  void SetUp() override { shm_before_ = fastDdsShmEntries(); }
   void TearDown() override {
-    const auto left = fes::testing::addedShmEntries(shm_before_, fes::testing::fastDdsShmEntries());
+    const auto left = addedShmEntries(shm_before_, fastDdsShmEntries());
     EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << left.front();
   }
   std::set<std::string> shm_before_;
@@ -146,7 +142,7 @@ class DdsBikeSim : public ::testing::Test {
 
 TEST_F(DdsBikeSim, CrankSamplesArriveAtLeast100HzAndTheBikeListensOnLoopbackOnly) {
   const int domain = domainFor(0);
-  fes::testing::ChildProcess bike(bikeSimArgs(domain, {}));
+  ChildProcess bike(bikeSimArgs(domain, {}));
   auto rig = makeRig(domain);
   ASSERT_NE(rig, nullptr);
   rig->prepareSession(90.0);
@@ -181,7 +177,7 @@ TEST_F(DdsBikeSim, CrankSamplesArriveAtLeast100HzAndTheBikeListensOnLoopbackOnly
 
 TEST_F(DdsBikeSim, AStalledCrankStreamStopsStimulationThroughTheSafetyLayer) {
   const int domain = domainFor(1);
-  fes::testing::ChildProcess bike(bikeSimArgs(domain, {"--freeze-at", "1.0"}));
+  ChildProcess bike(bikeSimArgs(domain, {"--freeze-at", "1.0"}));
   auto rig = makeRig(domain);
   ASSERT_NE(rig, nullptr);
   rig->prepareSession(0.0);
@@ -215,7 +211,7 @@ TEST_F(DdsBikeSim, AStalledCrankStreamStopsStimulationThroughTheSafetyLayer) {
 
 TEST_F(DdsBikeSim, AFrozenControllerIsStoppedByTheBikeItself) {
   const int domain = domainFor(2);
-  fes::testing::ChildProcess bike(bikeSimArgs(domain, {}));
+  ChildProcess bike(bikeSimArgs(domain, {}));
   // the controller as a raw command stream, with no safety layer or watchdog of its own
   // on this side (a whole controller process frozen): only the bike can stop it
   auto bus = devices::DdsBus::create(loopbackDdsOptions(domain));
@@ -253,7 +249,7 @@ TEST_F(DdsBikeSim, AFrozenControllerIsStoppedByTheBikeItself) {
 
 TEST_F(DdsBikeSim, AnEmergencyStopOnTheBusTurnsStimulationOff) {
   const int domain = domainFor(3);
-  fes::testing::ChildProcess bike(bikeSimArgs(domain, {}));
+  ChildProcess bike(bikeSimArgs(domain, {}));
   auto rig = makeRig(domain);
   ASSERT_NE(rig, nullptr);
   // the operator's e-stop button: another participant on the bus
@@ -311,7 +307,7 @@ namespace {
 
 TEST_F(DdsBikeSim, InjectedCrankFaultsReachTheControllerWhichKeepsOnlyNewerSamples) {
   const int domain = domainFor(4);
-  fes::testing::ChildProcess bike(
+  ChildProcess bike(
       bikeSimArgs(domain, {"--drop", "0.2", "--duplicate", "0.3", "--reorder", "0.2", "--delay",
                            "20", "--seed", "7", "--disconnect-at", "2.0"}));
   auto rig = makeRig(domain);

@@ -38,20 +38,12 @@ namespace {
 namespace sm = fes::devices::sciencemode1;
 namespace msg = fescycle::msg;
 using namespace fes;
-using fes::testing::Answer;
-using fes::testing::ChildOutput;
-using fes::testing::ChildProcess;
-using fes::testing::FakeRehaStim;
 using Clock = std::chrono::steady_clock;
-using fes::testing::loopbackDdsOptions;
-using fes::testing::msBetween;
-using fes::testing::waitFor;
 using std::chrono::milliseconds;
+// the fake, the child process, the domain table and the loopback bus (tests/support)
+using namespace fes::testing;
 
-// a distinct domain per test and per test process (ctest runs tests in parallel)
-int domainFor(int test_index) {
-  return fes::testing::ddsDomainFor(fes::testing::kStimBridgeDomains, test_index);
-}
+int domainFor(int test_index) { return ddsDomainFor(kStimBridgeDomains, test_index); }
 
 std::vector<std::string> bridgeArgs(const std::string& port, int domain,
                                     const std::vector<std::string>& extra = {}) {
@@ -189,9 +181,9 @@ class StatusWatcher final : public eprosima::fastdds::dds::DataReaderListener {
 
 class StimBridgeProcess : public ::testing::Test {
  protected:
-  void SetUp() override { shm_before_ = fes::testing::fastDdsShmEntries(); }
+  void SetUp() override { shm_before_ = fastDdsShmEntries(); }
   void TearDown() override {
-    const auto left = fes::testing::addedShmEntries(shm_before_, fes::testing::fastDdsShmEntries());
+    const auto left = addedShmEntries(shm_before_, fastDdsShmEntries());
     EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << left.front();
     EXPECT_TRUE(fake_.violations().empty()) << fake_.violations().front();
   }
