@@ -84,7 +84,11 @@ void SafetyLayer::controllerAlive(bool stimulating) {
 bool SafetyLayer::deviceFaulted() {
   const std::string text = device_.deviceFault();
   if (text.empty()) return false;
-  latch(SafetyFault::device_fault, text);
+  if (text == kDeviceEmergencyStop) {
+    latch(SafetyFault::emergency_stop, "reported by the stimulator");
+  } else {
+    latch(SafetyFault::device_fault, text);
+  }
   last_sent_.channels = {};
   return true;
 }

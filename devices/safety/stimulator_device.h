@@ -11,6 +11,10 @@
 
 namespace fes::devices {
 
+// What a device reports while its emergency stop holds it (its button, or an e-stop on the
+// device bus that reached it first).
+inline constexpr const char* kDeviceEmergencyStop = "emergency stop";
+
 class StimulatorDevice {
  public:
   virtual ~StimulatorDevice() = default;
@@ -20,7 +24,9 @@ class StimulatorDevice {
   // All channels to zero at once. Any thread; must never block or wait on I/O for long.
   virtual void stopAll() = 0;
   // A fault the device reports by itself (electrode, connection, its own e-stop button),
-  // or "" while none. The layer polls it and latches "device fault: <text>".
+  // or "" while none. The layer polls it and latches "device fault: <text>", except for
+  // kDeviceEmergencyStop, which it latches as an emergency stop (the same stop, whichever
+  // of the device's report and the bus's e-stop message arrives first).
   virtual std::string deviceFault() const { return {}; }
   // For reports: "virtual cyclist's stimulator", "RehaStim1 on /dev/ttyUSB0".
   virtual std::string describe() const = 0;

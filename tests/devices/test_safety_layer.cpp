@@ -480,6 +480,17 @@ TEST(SafetyLayer, DeviceFaultStopsAndLatchesWithItsText) {
   bench.device->fault = "stimulator's own stop button";
   EXPECT_FALSE(bench.layer->check());
   EXPECT_EQ(bench.layer->stopReason(), "device fault: stimulator's own stop button");
+  // a device held by its emergency stop is an emergency stop, not a fault: the same latch
+  // whether the device's report or the bus's e-stop message arrives first
+  bench.device->fault.clear();
+  bench.layer->reset();
+  bench.advance(kUpdate_s);
+  ASSERT_TRUE(bench.layer->send(uniform(40.0)));
+  bench.device->fault = fes::devices::kDeviceEmergencyStop;
+  EXPECT_FALSE(bench.layer->check());
+  EXPECT_EQ(bench.layer->fault(), SafetyFault::emergency_stop);
+  EXPECT_EQ(bench.layer->stopReason(), "emergency stop: reported by the stimulator");
+  EXPECT_TRUE(bench.device->last_event_was_stop);
 }
 
 TEST(SafetyLimits, FromTheRidersSettings) {
