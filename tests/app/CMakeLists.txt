@@ -75,7 +75,7 @@ foreach(test_source IN LISTS FES_DDS_APP_TESTS)
     target_compile_definitions(${test_name} PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
     add_dependencies(${test_name} fescycle)
   endif()
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${labels})
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${labels} RUN_SERIAL ON)
 endforeach()
 
 # `fescycle --headless` on SIGTERM / SIGINT during a session: stop first, exit 143 / 130,
@@ -96,4 +96,4 @@ target_compile_definitions(test_stim_bridge PRIVATE
   FES_STIM_BRIDGE_BIN="$<TARGET_FILE:fescycle-stim-bridge>"
   FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(test_stim_bridge fescycle-stim-bridge)
-gtest_discover_tests(test_stim_bridge DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS dds)
+gtest_discover_tests(test_stim_bridge DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS dds RUN_SERIAL ON)

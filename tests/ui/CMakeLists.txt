@@ -34,5 +34,5 @@ if(TARGET test_wizard_dds_rig)
   target_compile_definitions(test_wizard_dds_rig PRIVATE
     FES_BIKE_SIM_BIN="$<TARGET_FILE:fescycle-bike-sim>")
   add_dependencies(test_wizard_dds_rig fescycle-bike-sim)
-  set_tests_properties(test_wizard_dds_rig PROPERTIES TIMEOUT 120 LABELS dds)
+  set_tests_properties(test_wizard_dds_rig PROPERTIES TIMEOUT 120 LABELS dds RUN_SERIAL ON)
 endif()
