@@ -16,6 +16,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "../support/pipeline_result_bits.h"
 #include "../support/shipped_resources.h"
 #include "pipeline/report.h"
 #include "project/run_settings_json.h"
@@ -25,6 +26,7 @@
 namespace {
 
 using namespace fes;
+using fes::testing::sameBits;
 namespace fs = std::filesystem;
 using project::RunSettings;
 using project::StageId;
@@ -105,10 +107,6 @@ nlohmann::json reportOf(const pipeline::PipelineResult& r) {
   j.erase("timings_s");
   j["finetune"].erase("wall_s");
   return j;
-}
-
-bool sameBits(double a, double b) {
-  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
 TEST(RunSettingsUpdate, EverySettingIsFixedByAStage) {
@@ -333,37 +331,9 @@ TEST_F(RunSettingsUpdateStages, AnUpdatedRunEqualsARunStartedWithItsSettingsToTh
   ASSERT_TRUE(state_->done);
   const pipeline::PipelineResult& a = state_->started;
   const pipeline::PipelineResult& b = state_->updated;
-  EXPECT_EQ(a.rig, b.rig);
-  EXPECT_EQ(a.model_based, b.model_based);
-  EXPECT_EQ(a.training.agent, b.training.agent);
-  ASSERT_EQ(a.training.episode_returns.size(), b.training.episode_returns.size());
-  for (std::size_t i = 0; i < a.training.episode_returns.size(); ++i) {
-    EXPECT_TRUE(sameBits(a.training.episode_returns[i], b.training.episode_returns[i])) << i;
-  }
   ASSERT_EQ(a.sessions.size(), 2u);
   ASSERT_EQ(b.sessions.size(), 2u);
-  for (std::size_t k = 0; k < a.sessions.size(); ++k) {
-    EXPECT_EQ(a.sessions[k].plan.pattern, b.sessions[k].plan.pattern) << k;
-    EXPECT_TRUE(sameBits(a.sessions[k].mean_rpm, b.sessions[k].mean_rpm)) << k;
-    ASSERT_EQ(a.sessions[k].recording.samples.size(), b.sessions[k].recording.samples.size());
-    for (std::size_t i = 0; i < a.sessions[k].recording.samples.size(); ++i) {
-      const auto& x = a.sessions[k].recording.samples[i];
-      const auto& y = b.sessions[k].recording.samples[i];
-      bool same = sameBits(x.time_s, y.time_s) && sameBits(x.cadence_rpm, y.cadence_rpm) &&
-                  sameBits(x.crank_angle_deg, y.crank_angle_deg);
-      for (int g = 0; g < kMuscleGroupCount; ++g) {
-        same = same && sameBits(x.stimulation_right[g], y.stimulation_right[g]);
-      }
-      ASSERT_TRUE(same) << "session " << k + 1 << ", sample " << i;
-    }
-  }
-  EXPECT_EQ(a.finetune.agent, b.finetune.agent);
-  EXPECT_EQ(a.fine_tuned.pattern, b.fine_tuned.pattern);
-  ASSERT_EQ(a.evaluations.size(), b.evaluations.size());
-  for (std::size_t k = 0; k < a.evaluations.size(); ++k) {
-    EXPECT_EQ(a.evaluations[k].pattern, b.evaluations[k].pattern);
-    EXPECT_TRUE(sameBits(a.evaluations[k].mean_rpm, b.evaluations[k].mean_rpm)) << k;
-  }
+  fes::testing::expectSameResultToTheBit(a, b);
   // every number of the report (all but wall-clock timings)
   EXPECT_EQ(reportOf(a), reportOf(b));
 }
