@@ -3,6 +3,8 @@
 #include <cmath>
 #include <utility>
 
+#include "rehastim/rehastim_stimulator.h"
+
 namespace fes::devices {
 
 namespace {
@@ -30,9 +32,9 @@ std::string validateStimBridgeConfig(const StimBridgeConfig& config) {
     return "stim bridge: lapse_timeout = " + std::to_string(config.lapse_timeout.count()) +
            " ms is outside (update_period, 5000] ms";
   }
-  if (!(config.max_current_mA > 0.0 && config.max_current_mA <= 127.0)) {
+  if (!(config.max_current_mA > 0.0 && config.max_current_mA <= kRehaStimMaxCurrent_mA)) {
     return "stim bridge: max_current_mA = " + number(config.max_current_mA) +
-           " is outside (0, 127] mA";
+           " is outside (0, 126] mA (the RehaStim1 delivers at most 126 mA)";
   }
   if (!(config.max_pulse_width_us > 0.0 && config.max_pulse_width_us <= 500.0)) {
     return "stim bridge: max_pulse_width_us = " + number(config.max_pulse_width_us) +

@@ -10,19 +10,20 @@
 
 namespace fes::devices {
 
-// What the supported stimulators can do at most (Hasomed RehaStim1: 0-127 mA in 1 mA
-// steps, 0-500 us pulses); configured limits must lie inside.
-inline constexpr double kDeviceMaxCurrent_mA = 127.0;
+// What the supported stimulators can do at most (Hasomed RehaStim1: 0-126 mA in 2 mA
+// steps, 0-500 us pulses; ScienceMode1 encodes 0-127, but the device delivers at most
+// 126); configured limits must lie inside.
+inline constexpr double kDeviceMaxCurrent_mA = 126.0;
 inline constexpr double kDeviceMaxPulseWidth_us = 500.0;
 inline constexpr double kDeviceMaxFrequency_Hz = 100.0;
-// charge per pulse, uC = mA x us / 1000: 127 mA x 500 us
-inline constexpr double kDeviceMaxChargePerPulse_uC = 63.5;
+// charge per pulse, uC = mA x us / 1000: 126 mA x 500 us
+inline constexpr double kDeviceMaxChargePerPulse_uC = 63.0;
 
 // The defaults are the device's range: a rig is never built with them, but with the
 // limits of the rider's configured settings (limitsFromSettings), which may only be lower.
 struct SafetyLimits {
   // per channel (session::channelOf(leg, group)), mA
-  std::array<double, session::kStimulationChannels> max_current_mA{127, 127, 127, 127, 127, 127};
+  std::array<double, session::kStimulationChannels> max_current_mA{126, 126, 126, 126, 126, 126};
   double max_pulse_width_us = 500.0;
   // Charge per pulse (current x width / 1000) on any channel: what recruits and what
   // heats the skin under the electrode. A command above it keeps its width and gets its

@@ -19,7 +19,7 @@ namespace fes::approval {
 // The safety limits as the engine sees them (devices::SafetyLimits converts to this;
 // the engine does not depend on devices/).
 struct StimulationBounds {
-  std::array<double, session::kStimulationChannels> max_current_mA{127, 127, 127, 127, 127, 127};
+  std::array<double, session::kStimulationChannels> max_current_mA{126, 126, 126, 126, 126, 126};
   double max_pulse_width_us = 500.0;
   double min_frequency_Hz = 10.0, max_frequency_Hz = 50.0;
 };

@@ -195,7 +195,7 @@ double garbage(std::mt19937_64& rng, double scale) {
 
 TEST(SafetyLayer, GarbageNeverReachesTheDeviceOutsideItsLimits) {
   SafetyLimits limits;
-  limits.max_current_mA = {40, 60, 0, 100, 127, 80};  // per channel, one switched off
+  limits.max_current_mA = {40, 60, 0, 100, 126, 80};  // per channel, one switched off
   limits.max_pulse_width_us = 350.0;
   limits.min_frequency_Hz = 20.0;
   limits.max_frequency_Hz = 45.0;
@@ -226,7 +226,7 @@ TEST(SafetyLayer, ClampsEachValueAsDocumented) {
   bench.advance(10.0);  // a long time since the last command: the ramp allows everything
   session::StimulationCommand c = uniform(50.0);
   c.channels[0] = {std::nan(""), 300.0};
-  c.channels[1] = {1e9, 300.0};    // -> 127 mA
+  c.channels[1] = {1e9, 300.0};    // -> 126 mA
   c.channels[2] = {80.0, 900.0};   // -> 500 us
   c.channels[3] = {80.0, -300.0};  // no pulse width: no pulse at all
   c.channels[4] = {-kInf, 300.0};  // -> 0
@@ -235,7 +235,7 @@ TEST(SafetyLayer, ClampsEachValueAsDocumented) {
   ASSERT_TRUE(bench.layer->send(c));
   const auto& s = bench.layer->lastSent();
   EXPECT_EQ(s.channels[0], (session::ChannelPulse{0.0, 0.0}));
-  EXPECT_EQ(s.channels[1], (session::ChannelPulse{127.0, 300.0}));
+  EXPECT_EQ(s.channels[1], (session::ChannelPulse{126.0, 300.0}));
   EXPECT_EQ(s.channels[2], (session::ChannelPulse{80.0, 500.0}));
   EXPECT_EQ(s.channels[3], (session::ChannelPulse{0.0, 0.0}));
   EXPECT_EQ(s.channels[4], (session::ChannelPulse{0.0, 0.0}));
@@ -424,7 +424,7 @@ TEST(SafetyLayer, InvalidLimitsAreRefusedWithTheFieldNamed) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error(),
             "safety limits: max_current_mA[left hamstrings] = 200 is outside the allowed range "
-            "[0, 127] mA");
+            "[0, 126] mA");
   l = {};
   l.max_frequency_Hz = 5.0;
   EXPECT_NE(fes::devices::validateSafetyLimits(l).find("max_frequency_Hz = 5"), std::string::npos);
@@ -444,7 +444,7 @@ TEST(SafetyLayer, ChargePerPulseScalesTheCurrentDown) {
   bench.advance(10.0);
   session::StimulationCommand c = uniform(100.0, 400.0);  // 40 uC
   c.channels[1] = {40.0, 400.0};                          // 16 uC: untouched
-  c.channels[2] = {127.0, 500.0};                         // 63.5 uC -> 40 mA
+  c.channels[2] = {126.0, 500.0};                         // 63 uC -> 40 mA
   ASSERT_TRUE(bench.layer->send(c));
   const auto& s = bench.layer->lastSent();
   EXPECT_DOUBLE_EQ(s.channels[0].current_mA, 50.0);
@@ -520,7 +520,7 @@ TEST(SafetyLimits, FromTheRidersSettings) {
   ASSERT_FALSE(refused);
   EXPECT_EQ(refused.error(),
             "rig.json: max_current_mA[left quadriceps] = 140 is outside the allowed range [0, "
-            "127] mA (the stimulator's range)");
+            "126] mA (the stimulator's range)");
   settings.max_current_mA[3] = 70.0;
   settings.pulse_width_us = std::nan("");
   EXPECT_NE(fes::devices::limitsFromSettings(settings, "rig.json").error().find("pulse_width_us"),
@@ -540,7 +540,7 @@ TEST(SafetyLimits, FromTheRidersSettings) {
   SafetyLimits above;
   above.max_charge_per_pulse_uC = 70.0;
   EXPECT_EQ(fes::devices::validateSafetyLimits(above),
-            "safety limits: max_charge_per_pulse_uC = 70 is outside the allowed range [0, 63.5] "
+            "safety limits: max_charge_per_pulse_uC = 70 is outside the allowed range [0, 63] "
             "uC");
   above = {};
   above.max_pulse_width_us = 600.0;

@@ -134,7 +134,7 @@ TEST(TherapistApproval, EditIsANewPatternWithItsParent) {
   EXPECT_EQ(catalogue[1].origin, "therapist");
   EXPECT_EQ(catalogue[1].therapist, "Dr. Ada Lovelace");
   ASSERT_TRUE(catalogue[1].stimulation);
-  EXPECT_EQ(catalogue[1].stimulation->current_mA[0], 127.0);
+  EXPECT_EQ(catalogue[1].stimulation->current_mA[0], 126.0);
   EXPECT_EQ(catalogue[1].stimulation->frequency_Hz, 10.0);
   EXPECT_TRUE(approval::checkSettings(*catalogue[1].stimulation, bounds).empty());
 }

@@ -144,7 +144,7 @@ TEST(VirtualRig, SettingsAboveTheLimitsAreRefused) {
   limits.max_current_mA[0] = 500.0;  // above the device: invalid limits
   rig = VirtualRig::create(fes::Setup{}, "typical", settings, limits);
   ASSERT_FALSE(rig);
-  EXPECT_NE(rig.error().find("[0, 127] mA"), std::string::npos) << rig.error();
+  EXPECT_NE(rig.error().find("[0, 126] mA"), std::string::npos) << rig.error();
   // the layer holds the limits it was built with
   auto ok = makeRig("typical");
   ASSERT_TRUE(ok) << ok.error();

@@ -186,9 +186,9 @@ class TestTherapistWorkspace : public QObject {
     a->undo();
     QCOMPARE(a->pattern().window(m)->intensity, 1.0);
     a->intensityField(m)->setValue(90.0);
-    // currents are bounded by the safety limits: 500 mA typed is 127 mA
+    // currents are bounded by the safety limits: 500 mA typed is 126 mA
     a->currentField(0)->setValue(500.0);
-    QCOMPARE(a->stimulation().current_mA[0], 127.0);
+    QCOMPARE(a->stimulation().current_mA[0], 126.0);
     QVERIFY(fes::approval::checkSettings(a->stimulation(), a->bounds()).empty());
     // legs: linked, the dial has right-leg handles only and the left leg follows
     QVERIFY(a->pattern().linked());
@@ -362,13 +362,13 @@ class TestTherapistWorkspace : public QObject {
     QVERIFY2(err.contains(QStringLiteral("vary the approved pattern %1").arg(edited_id_)),
              qPrintable(err));
     QVERIFY2(out.contains(QStringLiteral("approved pattern:")), qPrintable(out));
-    // and rode with the stimulation the therapist set for the edit (127 mA on channel 0)
-    QVERIFY2(err.contains(QStringLiteral("with the therapist's stimulation (127/")),
+    // and rode with the stimulation the therapist set for the edit (126 mA on channel 0)
+    QVERIFY2(err.contains(QStringLiteral("with the therapist's stimulation (126/")),
              qPrintable(err));
     QCOMPARE(
         scalar(db_, QStringLiteral("SELECT json_extract(settings_json, "
                                    "'$.run.max_current_mA[0]') FROM pipeline_runs WHERE id = 2")),
-        QStringLiteral("127.0"));
+        QStringLiteral("126.0"));
     const auto report = nlohmann::json::parse(readAll(dir_ + "/report.json"));
     QCOMPARE(report["approved_base"]["pattern_id"].get<qint64>(), edited_id_);
     QCOMPARE(report["approved_base"]["therapist"].get<std::string>(),

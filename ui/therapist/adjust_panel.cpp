@@ -156,7 +156,7 @@ AdjustPanel::AdjustPanel(QWidget* parent) : QWidget(parent) {
   stim_grid->addWidget(new QLabel(tr("left leg"), stim), 0, 2);
   for (int c = 0; c < session::kStimulationChannels; ++c) {
     const int row = 1 + c % kMuscleGroupCount;
-    current_[c] = spin(stim, 0, 127, 1, 0, tr(" mA"), tr("Current, %1").arg(channelName(c)));
+    current_[c] = spin(stim, 0, 126, 1, 0, tr(" mA"), tr("Current, %1").arg(channelName(c)));
     if (c < kMuscleGroupCount) {
       stim_grid->addWidget(new QLabel(muscleDisplayName(static_cast<MuscleGroup>(c)), stim), row,
                            0);
