@@ -191,6 +191,22 @@ RiderTruth drawRider(std::uint64_t seed) {
 }
 
 Result<RiderTruth> parseRiderSpec(const std::string& spec) {
+  // "PROFILE:N": the same rider with sensor-noise stream N, so a study can tell how much of
+  // a result is the sensor's noise (the same rider, another noise realisation).
+  if (const auto colon = spec.rfind(':'); colon != std::string::npos) {
+    const std::string stream = spec.substr(colon + 1);
+    std::uint64_t noise_seed = 0;
+    const char* stream_end = stream.data() + stream.size();
+    const auto parsed = std::from_chars(stream.data(), stream_end, noise_seed);
+    if (stream.empty() || parsed.ec != std::errc() || parsed.ptr != stream_end) {
+      return Error{"rider \"" + spec + "\": the sensor-noise stream after ':' must be a number " +
+                   "0-18446744073709551615 (e.g. \"typical:7\")"};
+    }
+    auto truth = parseRiderSpec(spec.substr(0, colon));
+    if (!truth) return truth;
+    truth.value().noise_seed = noise_seed;
+    return truth;
+  }
   if (spec == "model") return modelRider();
   if (spec == "typical") return typicalRider();
   if (spec == "weak") return weakRider();
@@ -203,8 +219,10 @@ Result<RiderTruth> parseRiderSpec(const std::string& spec) {
   std::string allowed;
   for (const char* name : kRiderProfiles)
     allowed += std::string(allowed.empty() ? "" : ", ") + name;
-  return Error{"rider \"" + spec + "\" is neither a profile nor a seed; allowed: " + allowed +
-               ", or a seed 0-18446744073709551615 for a random rider (e.g. \"1234\")"};
+  return Error{
+      "rider \"" + spec + "\" is neither a profile nor a seed; allowed: " + allowed +
+      ", or a seed 0-18446744073709551615 for a random rider (e.g. \"1234\"), either with an " +
+      "optional \":N\" for sensor-noise stream N"};
 }
 
 std::string validateRiderTruth(const RiderTruth& t) {

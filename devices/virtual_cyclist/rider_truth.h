@@ -98,7 +98,8 @@ RiderTruth fatigableRider();
 // on every platform (hand-written distributions on std::mt19937_64).
 RiderTruth drawRider(std::uint64_t seed);
 
-// "typical" (a profile name) or "1234" (a seed for drawRider).
+// "typical" (a profile name) or "1234" (a seed for drawRider), optionally followed by ":N"
+// for the same rider with sensor-noise stream N ("typical:7").
 Result<RiderTruth> parseRiderSpec(const std::string& spec);
 
 // Plausibility limits (wider than the drawn ranges); empty string = valid.

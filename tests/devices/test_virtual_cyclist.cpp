@@ -341,6 +341,19 @@ TEST(RiderTruth, NamedProfilesAreValidAndSpecsParse) {
         << r.error();
   }
   std::printf("%s\n", fes::devices::parseRiderSpec("strong").error().c_str());
+  // ":N" keeps the rider and changes only its sensor-noise stream
+  const auto restreamed = fes::devices::parseRiderSpec("typical:7");
+  ASSERT_TRUE(restreamed) << restreamed.error();
+  RiderTruth expected = fes::devices::typicalRider();
+  EXPECT_NE(expected.noise_seed, 7u);
+  expected.noise_seed = 7;
+  EXPECT_EQ(restreamed.value(), expected);
+  EXPECT_EQ(fes::devices::parseRiderSpec("1234:3")->noise_seed, 3u);
+  for (const char* bad : {"typical:", "typical:x", "typical:-1", "strong:7", ":7"}) {
+    const auto r = fes::devices::parseRiderSpec(bad);
+    ASSERT_FALSE(r) << bad;
+    EXPECT_NE(r.error().find(bad), std::string::npos) << r.error();
+  }
   // the model rider is the measured model
   const RiderTruth model = fes::devices::modelRider();
   EXPECT_EQ(model.physiology, fes::Physiology{});
