@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "rl/rng.h"
 
@@ -202,9 +203,10 @@ Result<RiderTruth> parseRiderSpec(const std::string& spec) {
       return Error{"rider \"" + spec + "\": the sensor-noise stream after ':' must be a number " +
                    "0-18446744073709551615 (e.g. \"typical:7\")"};
     }
-    auto truth = parseRiderSpec(spec.substr(0, colon));
-    if (!truth) return truth;
-    truth.value().noise_seed = noise_seed;
+    auto parsed_rider = parseRiderSpec(spec.substr(0, colon));
+    if (!parsed_rider) return parsed_rider;
+    RiderTruth truth = std::move(parsed_rider).value();
+    truth.noise_seed = noise_seed;
     return truth;
   }
   if (spec == "model") return modelRider();
