@@ -191,40 +191,48 @@ RiderTruth drawRider(std::uint64_t seed) {
   return t;
 }
 
-Result<RiderTruth> parseRiderSpec(const std::string& spec) {
-  // "PROFILE:N": the same rider with sensor-noise stream N, so a study can tell how much of
-  // a result is the sensor's noise (the same rider, another noise realisation).
-  if (const auto colon = spec.rfind(':'); colon != std::string::npos) {
-    const std::string stream = spec.substr(colon + 1);
-    std::uint64_t noise_seed = 0;
-    const char* stream_end = stream.data() + stream.size();
-    const auto parsed = std::from_chars(stream.data(), stream_end, noise_seed);
-    if (stream.empty() || parsed.ec != std::errc() || parsed.ptr != stream_end) {
-      return Error{"rider \"" + spec + "\": the sensor-noise stream after ':' must be a number " +
-                   "0-18446744073709551615 (e.g. \"typical:7\")"};
-    }
-    auto parsed_rider = parseRiderSpec(spec.substr(0, colon));
-    if (!parsed_rider) return parsed_rider;
-    RiderTruth truth = std::move(parsed_rider).value();
-    truth.noise_seed = noise_seed;
-    return truth;
-  }
-  if (spec == "model") return modelRider();
-  if (spec == "typical") return typicalRider();
-  if (spec == "weak") return weakRider();
-  if (spec == "spastic") return spasticRider();
-  if (spec == "fatigable") return fatigableRider();
+namespace {
+
+// A profile name or a drawRider seed; errors quote `shown_spec` (the whole spec given).
+Result<RiderTruth> parseRiderBase(const std::string& base, const std::string& shown_spec) {
+  if (base == "model") return modelRider();
+  if (base == "typical") return typicalRider();
+  if (base == "weak") return weakRider();
+  if (base == "spastic") return spasticRider();
+  if (base == "fatigable") return fatigableRider();
   std::uint64_t seed = 0;
-  const char* end = spec.data() + spec.size();
-  const auto parsed = std::from_chars(spec.data(), end, seed);
-  if (!spec.empty() && parsed.ec == std::errc() && parsed.ptr == end) return drawRider(seed);
+  const char* end = base.data() + base.size();
+  const auto parsed = std::from_chars(base.data(), end, seed);
+  if (!base.empty() && parsed.ec == std::errc() && parsed.ptr == end) return drawRider(seed);
   std::string allowed;
   for (const char* name : kRiderProfiles)
     allowed += std::string(allowed.empty() ? "" : ", ") + name;
   return Error{
-      "rider \"" + spec + "\" is neither a profile nor a seed; allowed: " + allowed +
+      "rider \"" + shown_spec + "\" is neither a profile nor a seed; allowed: " + allowed +
       ", or a seed 0-18446744073709551615 for a random rider (e.g. \"1234\"), either with an " +
       "optional \":N\" for sensor-noise stream N"};
+}
+
+}  // namespace
+
+Result<RiderTruth> parseRiderSpec(const std::string& spec) {
+  const auto colon = spec.rfind(':');
+  if (colon == std::string::npos) return parseRiderBase(spec, spec);
+  // "PROFILE:N": the same rider with sensor-noise stream N, so a study can tell how much of
+  // a result is the sensor's noise (the same rider, another noise realisation).
+  const std::string stream = spec.substr(colon + 1);
+  std::uint64_t noise_seed = 0;
+  const char* stream_end = stream.data() + stream.size();
+  const auto parsed = std::from_chars(stream.data(), stream_end, noise_seed);
+  if (stream.empty() || parsed.ec != std::errc() || parsed.ptr != stream_end) {
+    return Error{"rider \"" + spec + "\": the sensor-noise stream after ':' must be a number " +
+                 "0-18446744073709551615 (e.g. \"typical:7\")"};
+  }
+  auto base = parseRiderBase(spec.substr(0, colon), spec);
+  if (!base) return base;
+  RiderTruth truth = std::move(base).value();
+  truth.noise_seed = noise_seed;
+  return truth;
 }
 
 std::string validateRiderTruth(const RiderTruth& t) {
