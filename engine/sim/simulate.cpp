@@ -32,7 +32,7 @@ SimulationSummary simulatePattern(const CyclingModel& model, const Pattern& patt
     }
     if (sink) {
       TraceSample s{};
-      s.time_s = state.time_s();
+      s.time_s = static_cast<double>(k + 1) * options.pattern_update_s;
       s.crank_deg = wrapDegrees(state.crankAngle() * kRadToDeg);
       s.cadence_rpm = rpm;
       const LegJoints r = state.joints(0), l = state.joints(1);
@@ -48,7 +48,9 @@ SimulationSummary simulatePattern(const CyclingModel& model, const Pattern& patt
     }
   }
   SimulationSummary out;
-  out.seconds = state.time_s();
+  // updates x the update period, not the model's summed physics steps: --seconds 10 reads
+  // 10, not 10.000000000000213 (the dynamics never read the time, so nothing else changes)
+  out.seconds = static_cast<double>(updates) * options.pattern_update_s;
   out.mean_rpm = count > 0 ? sum / count : 0.0;
   out.sd_rpm =
       count > 1 ? std::sqrt(std::max(0.0, sum_sq / count - out.mean_rpm * out.mean_rpm)) : 0.0;
