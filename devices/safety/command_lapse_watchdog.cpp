@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "safety/real_time_thread.h"
+
 namespace fes::devices {
 
 CommandLapseWatchdog::CommandLapseWatchdog(StimulatorDevice& device,
@@ -54,6 +56,8 @@ void CommandLapseWatchdog::rearm() {
 }
 
 void CommandLapseWatchdog::run() {
+  // a watchdog that waits for a core is late by that wait: it runs before normal threads
+  (void)makeThreadRealTime(kWatchdogPriority);
   std::unique_lock lock(mutex_);
   while (!quit_) {
     if (!stimulating_ || tripped_) {
