@@ -12,7 +12,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <mutex>
 
-#include "device_busPubSubTypes.h"
+#include "dds/bus_types.h"
 
 namespace fes::devices {
 namespace dds = eprosima::fastdds::dds;
@@ -23,15 +23,15 @@ constexpr const char* kParticipantProfile = "fescycle_participant";
 dds::TypeSupport typeOf(BusTopic topic) {
   switch (topic) {
     case BusTopic::crank_state:
-      return dds::TypeSupport(new fescycle::msg::CrankStatePubSubType());
+      return dds::TypeSupport(new CrankStateType());
     case BusTopic::stimulation_command:
-      return dds::TypeSupport(new fescycle::msg::StimulationCommandPubSubType());
+      return dds::TypeSupport(new StimulationCommandType());
     case BusTopic::stimulator_status:
-      return dds::TypeSupport(new fescycle::msg::StimulatorStatusPubSubType());
+      return dds::TypeSupport(new StimulatorStatusType());
     case BusTopic::session_control:
-      return dds::TypeSupport(new fescycle::msg::SessionControlPubSubType());
+      return dds::TypeSupport(new SessionControlType());
     case BusTopic::heartbeat:
-      return dds::TypeSupport(new fescycle::msg::HeartbeatPubSubType());
+      return dds::TypeSupport(new HeartbeatType());
   }
   return {};
 }
