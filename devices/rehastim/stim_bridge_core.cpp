@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "rehastim/rehastim_stimulator.h"
+#include "safety/real_time_thread.h"
 
 namespace fes::devices {
 
@@ -159,6 +160,8 @@ StimBridgeStatus StimBridgeCore::status() const {
 }
 
 void StimBridgeCore::run() {
+  // the lapse rule and the update period hold only if this thread gets a core on time
+  (void)makeThreadRealTime(kSessionLoopPriority);
   std::unique_lock lock(mutex_);
   Clock::time_point last_apply = Clock::now();
   const auto woken = [this] { return quit_ || pending_.has_value() || clear_fault_pending_; };
