@@ -21,6 +21,9 @@ foreach(test_source IN LISTS FES_ENGINE_TESTS)
     set(labels study)
   endif()
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${labels})
+  if(labels STREQUAL "unit")
+    list(APPEND FES_UNIT_TEST_TARGETS ${test_name})
+  endif()
 endforeach()
 
 # One GoogleTest executable per tested devices unit: tests/devices/test_<unit>.cpp.
@@ -31,8 +34,17 @@ foreach(test_source IN LISTS FES_DEVICES_TESTS)
   target_link_libraries(${test_name} PRIVATE fescycle_devices fes_warnings GTest::gtest_main)
   target_compile_definitions(${test_name} PRIVATE
     FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS unit)
+  list(APPEND FES_UNIT_TEST_TARGETS ${test_name})
 endforeach()
+
+# The engine and devices unit tests alone (label unit; the asan build preset builds this
+# and the fuzz targets, not the Qt programs and their tests).
+add_custom_target(fes_unit_tests)
+add_dependencies(fes_unit_tests ${FES_UNIT_TEST_TARGETS})
+
+# Fuzz targets and their corpus replay (label fuzz-replay): tests/fuzz/README.md.
+add_subdirectory(fuzz)
 
 add_subdirectory(app)
 add_subdirectory(ui)
