@@ -118,6 +118,19 @@ OpenResult openHeadlessRun(const std::string& out_dir, const Setup& setup,
       auto next = project::nextStage(p, run);
       auto stored = p.runSettings(run);
       auto stored_setup = p.runSetup(run);
+      // killed while its report files were written: the finished run's set is written
+      // again (from the project), not a new run started
+      if (next && stored && stored_setup && next->stage == project::StageId::done &&
+          !pipeline::outputsComplete(out_dir, run) &&
+          project::firstSettingDifference(stored.value(), settings).empty() &&
+          toJson(stored_setup.value()) == toJson(setup)) {
+        HeadlessRun chosen{std::move(p), run, ""};
+        chosen.how = "run " + std::to_string(run) + " of " + path +
+                     " is complete but its report files in " + out_dir +
+                     " are not (interrupted while they were written): writing them again "
+                     "from the project";
+        return chosen;
+      }
       // a run of an older fescycle (no stage records) cannot be resumed: a new run follows
       if (next && stored && stored_setup && next->stage != project::StageId::done) {
         std::string difference = project::firstSettingDifference(stored.value(), settings);
@@ -240,7 +253,9 @@ Result<double> runStages(project::RiderProject& p, store::RowId run, session::Se
       bar.update(fraction, message, fraction > 0.02 ? elapsed / fraction * (1.0 - fraction) : -1.0);
     };
     kill_hook.arm(&context, next.value());
+    kill_hook.armCommit(p.store(), next.value());
     const auto outcome = project::runNextStage(p, run, rig, context);
+    p.store().setCommitHook(nullptr);  // the hook's kill point was this stage's commit
     if (cancel->load()) {
       bar.finish("interrupted");
       return Error{"interrupted"};
@@ -261,21 +276,18 @@ Result<double> runStages(project::RiderProject& p, store::RowId run, session::Se
 }
 
 // report.json of a run whose sessions varied an approved pattern gets "approved_base": the
-// pattern, the approval (who, when, checksum). Absent for a run without one.
-Result<bool> noteApprovedBase(const project::RiderProject& p, store::RowId run,
-                              const std::string& out_dir) {
+// pattern, the approval (who, when, checksum). Absent for a run without one. Applied to the
+// report's text before it is written (with the rest of the set, never rewritten in place).
+Result<std::string> noteApprovedBase(const project::RiderProject& p, store::RowId run,
+                                     const std::string& report_json) {
   auto settings = p.runSettings(run);
   if (!settings) return Error{settings.error()};
-  if (!settings->base_pattern_id) return true;
-  const std::string path = (std::filesystem::path(out_dir) / "report.json").string();
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
+  if (!settings->base_pattern_id) return report_json;
   nlohmann::ordered_json report;
   try {
-    report = nlohmann::ordered_json::parse(text.str());
+    report = nlohmann::ordered_json::parse(report_json);
   } catch (const std::exception& e) {
-    return Error{path + ": " + e.what()};
+    return Error{std::string("report.json: ") + e.what()};
   }
   nlohmann::ordered_json base;
   base["pattern_id"] = *settings->base_pattern_id;
@@ -296,10 +308,7 @@ Result<bool> noteApprovedBase(const project::RiderProject& p, store::RowId run,
     }
   }
   report["approved_base"] = base;
-  std::ofstream out(path, std::ios::trunc);
-  out << report.dump(2) << "\n";
-  if (!out) return Error{"cannot write " + path};
-  return true;
+  return report.dump(2) + "\n";
 }
 
 // A signal ended the run: the stimulation was stopped first (on the signal), the stage in
@@ -482,6 +491,10 @@ int runHeadlessCommand(const QStringList& arguments) {
 
   // the rider project: DIR/fescycle.db, continued where an earlier command stopped
   const std::string out_dir = parser.value(out_opt).toStdString();
+  // the staging folders (.DIR.partial-PID) of a fescycle killed while writing its report
+  for (const std::string& stale : pipeline::removeStaleStaging(out_dir)) {
+    std::cerr << "fescycle: removed " << stale << " (left by a fescycle that was killed)\n";
+  }
   auto chosen = openHeadlessRun(out_dir, setup.value(), settings);
   if (!chosen) return chosen->invalid ? invalid(chosen.error()) : failure(chosen.error());
   HeadlessRun& session = chosen.value();
@@ -533,6 +546,12 @@ int runHeadlessCommand(const QStringList& arguments) {
   pipeline::OutputOptions output;
   output.out_dir = out_dir;
   output.database = kProjectFile;
+  output.run_id = session.run;
+  output.amend_report = [&session](const std::string& report_json) {
+    return noteApprovedBase(session.project, session.run, report_json);
+  };
+  project::TestKillHook output_kill_hook;
+  output.step = output_kill_hook.outputStep();
   if (!parser.isSet(svg_only_opt)) {
     output.png = [](const std::string& svg, const std::string& path) {
       return writePng(svg, path, 1000);
@@ -544,12 +563,7 @@ int runHeadlessCommand(const QStringList& arguments) {
               << "database keeps every completed stage)\n";
     return kExitFailure;
   }
-  if (!base_text->empty()) {
-    if (auto noted = noteApprovedBase(session.project, session.run, out_dir); !noted) {
-      return failure(noted.error());
-    }
-    std::printf("approved pattern: %s\n", base_text->c_str());
-  }
+  if (!base_text->empty()) std::printf("approved pattern: %s\n", base_text->c_str());
   const pipeline::PipelineResult& r = result.value();
   std::printf("model-based pattern: %s\n", windowsText(r.model_based).c_str());
   std::printf("fine-tuned pattern:  %s\n", windowsText(r.fine_tuned.pattern).c_str());

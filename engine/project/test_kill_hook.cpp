@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "project/run_rows.h"
+
 namespace fes::project {
 
 namespace {
@@ -32,7 +34,32 @@ TestKillHook::TestKillHook() {
     kind_ = kind;
   } else if (kind == "session" && (in >> session_ >> at_) && session_ > 0 && at_ > 0) {
     kind_ = kind;
+  } else if (kind == "commit" && (in >> commit_stage_)) {
+    if (commit_stage_ != "session" || ((in >> session_) && session_ > 0)) kind_ = kind;
+  } else if (kind == "outputs" && (in >> at_) && at_ > 0) {
+    kind_ = kind;
   }
+}
+
+void TestKillHook::armCommit(store::Store& db, const NextStage& stage) {
+  const bool here = kind_ == "commit" && commit_stage_ == toString(stage.stage) &&
+                    (stage.stage != StageId::session || stage.session_ordinal == session_);
+  if (!here) {
+    db.setCommitHook(nullptr);
+    return;
+  }
+  const std::string where = "the commit of " + detail::stageName(stage);
+  commit_kill_ = [where] { killNow(where); };
+  db.setCommitHook(&commit_kill_);
+}
+
+std::function<void(const std::string&)> TestKillHook::outputStep() {
+  if (kind_ != "outputs") return nullptr;
+  return [this](const std::string& step) {
+    if (++samples_ >= at_) {
+      killNow("output step " + std::to_string(samples_) + " (" + step + ")");
+    }
+  };
 }
 
 void TestKillHook::arm(StageContext* context, const NextStage& stage) {

@@ -10,6 +10,7 @@
 // thread at a time; other threads and processes open their own (WAL lets readers run alongside the
 // writer, busy_timeout makes writers wait for each other).
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -158,6 +159,12 @@ class Store {
   // connection writes meanwhile; in WAL mode it never blocks that writer. What a reader
   // that combines several queries (the therapist's workspace) reads through.
   [[nodiscard]] Result<Transaction> beginReadTransaction() const;
+
+  // A TEST HOOK (project/test_kill_hook.h): `hook` is called inside every commit of a write
+  // on this connection, before SQLite makes it durable (sqlite3_commit_hook), so a test can
+  // kill the process in the middle of a commit. Not owned: it must outlive its use; null
+  // removes it.
+  void setCommitHook(const std::function<void()>* hook);
 
  private:
   struct Close {

@@ -97,3 +97,12 @@ target_compile_definitions(test_stim_bridge PRIVATE
   FES_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
 add_dependencies(test_stim_bridge fescycle-stim-bridge)
 gtest_discover_tests(test_stim_bridge DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS dds RUN_SERIAL ON)
+
+# `fescycle --headless` killed 20+ times (SIGKILL from outside at random points, and the
+# test hook inside commits and between output steps), each followed by the same command.
+add_executable(test_crash_campaign test_crash_campaign.cpp)
+target_link_libraries(test_crash_campaign PRIVATE fescycle_engine fes_warnings SQLite::SQLite3
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_crash_campaign PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
+add_dependencies(test_crash_campaign fescycle)
+gtest_discover_tests(test_crash_campaign DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

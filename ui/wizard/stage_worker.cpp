@@ -39,7 +39,10 @@ project::StageContext StageWorker::context() {
 project::StageContext StageWorker::stageContext(store::RowId run) {
   project::StageContext c = context();
   if (kill_hook_.active()) {
-    if (const auto next = project::nextStage(*project_, run)) kill_hook_.arm(&c, next.value());
+    if (const auto next = project::nextStage(*project_, run)) {
+      kill_hook_.arm(&c, next.value());
+      kill_hook_.armCommit(project_->store(), next.value());
+    }
   }
   return c;
 }
