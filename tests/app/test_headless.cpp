@@ -57,29 +57,11 @@ const std::string kReduced =
     " --max-episodes 80 --finetune-steps 200 --evaluation-seconds 10 --no-png --emg " +
     std::string(FES_RESOURCES_DIR) + "/emg/example_recording.csv";
 
-class Headless : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    out_ = new fs::path(scratch("run1"));
-    fs::remove_all(*out_);
-    result_ = new CliRun(
-        run("--headless --seed 3 --cyclist typical" + kReduced + " --out " + out_->string()));
-  }
-  static void TearDownTestSuite() {
-    delete out_;
-    delete result_;
-  }
-  static fs::path* out_;
-  static CliRun* result_;
-};
-fs::path* Headless::out_ = nullptr;
-CliRun* Headless::result_ = nullptr;
-
-TEST_F(Headless, ReportHasTheDocumentedStructureAndPlausibleNumbers) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->err;
-  EXPECT_NE(result_->err.find("training"), std::string::npos) << "progress on stderr";
-  EXPECT_NE(result_->out.find("rode fastest: "), std::string::npos) << result_->out;
-  const auto j = readJson(*out_ / "report.json");
+// The report's structure and numbers of a finished run in `out`.
+void expectDocumentedReport(const CliRun& run, const fs::path& out) {
+  EXPECT_NE(run.err.find("training"), std::string::npos) << "progress on stderr";
+  EXPECT_NE(run.out.find("rode fastest: "), std::string::npos) << run.out;
+  const auto j = readJson(out / "report.json");
   EXPECT_EQ(j["format"], "fescycle.report/1");
   ASSERT_TRUE(j.contains("recommended"));
   const double fastest =
@@ -112,7 +94,7 @@ TEST_F(Headless, ReportHasTheDocumentedStructureAndPlausibleNumbers) {
     EXPECT_TRUE(samples == 401 || (s["stopped_by_safety"].get<bool>() && samples < 401))
         << s["ordinal"];
     EXPECT_EQ(s["transitions"].get<int>(), 2 * ((samples - 1) / 2)) << s["ordinal"];
-    EXPECT_TRUE(fs::exists(*out_ / s["recording"].get<std::string>()));
+    EXPECT_TRUE(fs::exists(out / s["recording"].get<std::string>()));
     transitions += s["transitions"].get<int>();
     all_samples += samples;
     stopped += s["stopped_by_safety"].get<bool>() ? 1 : 0;
@@ -134,30 +116,30 @@ TEST_F(Headless, ReportHasTheDocumentedStructureAndPlausibleNumbers) {
   EXPECT_LE(j["training"]["episodes"].get<int>(), 80);
 }
 
-TEST_F(Headless, WritesPatternsRecordingsPlotsAndTheDatabase) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+// The files and the database of a finished run in `out`.
+void expectOutputsAndDatabase(const fs::path& out) {
   for (const char* f :
        {"patterns/model_based.json", "patterns/fine_tuned.json", "patterns/session_01.json",
         "patterns/session_10.json", "recordings/session_01.csv",
         "recordings/evaluation_model_based.csv", "recordings/evaluation_fine_tuned.csv",
         "plots/learning_curve.svg", "plots/patterns.svg", "plots/session_cadence.svg",
         "plots/evaluation_cadence.svg", "fescycle.db"}) {
-    EXPECT_TRUE(fs::exists(*out_ / f)) << f;
+    EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // a recording: header + 401 rows
-  std::ifstream csv(*out_ / "recordings/session_03.csv");
+  std::ifstream csv(out / "recordings/session_03.csv");
   std::string line;
   int rows = -1;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 401);
   // no staging folder left behind
-  for (const auto& e : fs::directory_iterator(out_->parent_path())) {
+  for (const auto& e : fs::directory_iterator(out.parent_path())) {
     EXPECT_EQ(e.path().filename().string().find(".run1.partial"), std::string::npos);
   }
-  auto db = fes::store::Store::open((*out_ / "fescycle.db").string());
+  auto db = fes::store::Store::open((out / "fescycle.db").string());
   ASSERT_TRUE(db) << db.error();
   EXPECT_EQ(db->countRows("sessions").value(), 13);  // ten sessions + three evaluations
-  const auto j = readJson(*out_ / "report.json");
+  const auto j = readJson(out / "report.json");
   int samples = 0;
   for (const auto& s : j["sessions"]) samples += s["samples"].get<int>();
   EXPECT_EQ(db->countRows("transitions").value(), j["transitions"].get<int>());
@@ -165,7 +147,7 @@ TEST_F(Headless, WritesPatternsRecordingsPlotsAndTheDatabase) {
   // stalled rider; on this reduced budget the fine-tuned pattern can be all ON)
   int evaluation_rows = 0;
   for (const char* name : {"model_based", "fine_tuned", "emg"}) {
-    std::ifstream evaluation(*out_ / ("recordings/evaluation_" + std::string(name) + ".csv"));
+    std::ifstream evaluation(out / ("recordings/evaluation_" + std::string(name) + ".csv"));
     int n = -1;
     while (std::getline(evaluation, line)) ++n;
     if (j[name]["stopped_by_safety"].get<bool>()) {
@@ -195,14 +177,31 @@ TEST_F(Headless, WritesPatternsRecordingsPlotsAndTheDatabase) {
   EXPECT_EQ(db->journalMode().value(), "wal");
 }
 
-TEST_F(Headless, SameSeedGivesTheSameResult) {
-  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+// One test, two runs of the method (each run costs ~25 s of a 2-core CI machine's time, and
+// ctest starts every test case in its own process, so separate cases would each pay for
+// their own run): the first run's report, files and database are checked, then the same
+// command into another folder must give the same result.
+TEST(Headless, RunsTheMethodWritesItsOutputsAndTheSameSeedRepeatsIt) {
+  const fs::path out = scratch("run1");
+  fs::remove_all(out);
+  const CliRun first =
+      run("--headless --seed 3 --cyclist typical" + kReduced + " --out " + out.string());
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  {
+    SCOPED_TRACE("the report has the documented structure and plausible numbers");
+    expectDocumentedReport(first, out);
+  }
+  {
+    SCOPED_TRACE("patterns, recordings, plots and the database are written");
+    expectOutputsAndDatabase(out);
+  }
+  SCOPED_TRACE("the same seed gives the same result");
   const fs::path again = scratch("run2");
   fs::remove_all(again);
-  const CliRun r =
+  const CliRun second =
       run("--headless --seed 3 --cyclist typical" + kReduced + " --out " + again.string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  auto a = readJson(*out_ / "report.json"), b = readJson(again / "report.json");
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  auto a = readJson(out / "report.json"), b = readJson(again / "report.json");
   // wall-clock timings differ between runs; everything else must not
   for (nlohmann::json* j : {&a, &b}) {
     j->erase("timings_s");
