@@ -7,7 +7,16 @@
 #include <atomic>
 #include <cstddef>
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+// GCC defines __SANITIZE_ADDRESS__ under ASan; clang 14 does not, it has __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define FES_UNDER_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FES_UNDER_ADDRESS_SANITIZER 1
+#endif
+#endif
+
+#if defined(__GLIBC__) && !defined(FES_UNDER_ADDRESS_SANITIZER)
 #define FES_COUNT_ALLOCATIONS 1
 namespace {
 std::atomic<long> g_allocations{0};
