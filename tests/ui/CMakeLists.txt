@@ -36,3 +36,9 @@ if(TARGET test_wizard_dds_rig)
   add_dependencies(test_wizard_dds_rig fescycle-bike-sim)
   set_tests_properties(test_wizard_dds_rig PROPERTIES TIMEOUT 120 LABELS dds RUN_SERIAL ON)
 endif()
+
+# test_wizard_crash_campaign runs itself again as the wizard process it kills (child mode)
+# and reads the project file as SQL after every kill.
+if(TARGET test_wizard_crash_campaign)
+  target_link_libraries(test_wizard_crash_campaign PRIVATE SQLite::SQLite3)
+endif()
