@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <set>
 
 namespace fes::json_input {
@@ -109,16 +110,45 @@ ParseOutcome parseStrict(const std::string& text) {
     return true;
   };
   ParseOutcome outcome;
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    outcome.error = "the file is empty";
+    return outcome;
+  }
   try {
     outcome.document = json::parse(text, callback);
   } catch (const json::exception& e) {
     std::string what = e.what();
-    // drop nlohmann's "[json.exception.parse_error.101] " prefix
+    // drop nlohmann's "[json.exception.parse_error.101] " prefix, and its "; last read:
+    // '...'", which quotes raw input (perhaps not UTF-8, perhaps long)
     if (const auto bracket = what.find("] ");
         what.starts_with("[json.") && bracket != std::string::npos) {
       what = what.substr(bracket + 2);
     }
-    outcome.error = "not valid JSON: " + what;
+    if (const auto last = what.find("; last read:"); last != std::string::npos) {
+      what.erase(last);
+    }
+    std::string field;
+    if (!frames.empty() && !frames.back().is_array && !frames.back().key.empty()) {
+      field = " (field \"" + pathOf(frames.size()) + "\")";
+    }
+    outcome.error = "not valid JSON: " + what + field;
+    // JSON has no NaN or infinity: say so instead of "invalid literal"
+    if (const auto* error = dynamic_cast<const json::parse_error*>(&e); error != nullptr) {
+      const std::size_t end = std::min<std::size_t>(error->byte, text.size());
+      for (std::size_t at = end >= 2 ? end - 2 : 0; at < end; ++at) {
+        for (const char* word : {"NaN", "nan", "Infinity", "inf"}) {
+          if (text.compare(at, std::strlen(word), word) != 0) continue;
+          const std::size_t line =
+              1 + static_cast<std::size_t>(std::count(
+                      text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+          const std::size_t line_start = at == 0 ? std::string::npos : text.rfind('\n', at - 1);
+          const std::size_t column = line_start == std::string::npos ? at + 1 : at - line_start;
+          outcome.error = "not valid JSON at line " + std::to_string(line) + ", column " +
+                          std::to_string(column) + field +
+                          ": NaN and Infinity are not JSON numbers; every number must be finite";
+        }
+      }
+    }
     return outcome;
   }
   if (!duplicate.empty()) outcome.error = "field \"" + duplicate + "\" appears more than once";

@@ -120,6 +120,11 @@ Result<EmgRecording> parseEmgRecording(std::string_view csv_text, const std::str
     return Error{source + ": " + message};
   };
   if (csv_text.substr(0, 3) == "\xEF\xBB\xBF") csv_text.remove_prefix(3);  // UTF-8 BOM
+  if (const std::size_t line = firstNonUtf8Line(csv_text); line != 0) {
+    return fail("line " + std::to_string(line) +
+                " is not UTF-8 text; a recording is UTF-8 CSV with the header "
+                "time_s,crank_angle_deg,<channel>...");
+  }
 
   // lines without their "\n" / "\r\n"; trailing empty lines are dropped
   std::vector<std::string_view> lines;

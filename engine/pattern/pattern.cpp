@@ -267,7 +267,10 @@ Result<Pattern> parsePattern(const std::string& json_text, const std::string& so
     return Error{source + ": " + message};
   };
   ParseOutcome parsed = parseStrict(json_text);
-  if (!parsed.error.empty()) return fail(parsed.error);
+  if (!parsed.error.empty()) {
+    return fail(parsed.error + "; a pattern is a \"" + kPatternFormat + "\" or \"" +
+                kPatternFormatV2 + "\" JSON document");
+  }
   const json& doc = parsed.document;
   if (!doc.is_object()) return fail("a pattern must be a JSON object, got " + describeJson(doc));
 

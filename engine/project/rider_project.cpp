@@ -96,7 +96,13 @@ Result<RiderProject> RiderProject::create(const std::string& path, const std::st
 
 Result<RiderProject> RiderProject::open(const std::string& path) {
   std::error_code ec;
+  if (fs::is_directory(path, ec)) return Error{path + ": is a directory, not a project file"};
   if (!fs::is_regular_file(path, ec)) return Error{path + ": no such project file"};
+  // an empty file would become a new project: it is refused, never overwritten
+  if (fs::file_size(path, ec) == 0 && !ec) {
+    return Error{path + ": is empty (0 bytes), not a FES Cycle project database; the file was "
+                        "not changed"};
+  }
   auto opened = store::Store::open(path);
   if (!opened) return Error{opened.error()};
   return RiderProject(std::move(opened).value());

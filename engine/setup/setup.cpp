@@ -224,7 +224,9 @@ Result<Setup> parseSetup(const std::string& json_text, const std::string& source
     return Error{source + ": " + message};
   };
   ParseOutcome parsed = parseStrict(json_text);
-  if (!parsed.error.empty()) return fail(parsed.error);
+  if (!parsed.error.empty()) {
+    return fail(parsed.error + "; a setup is a \"" + kSetupFormat + "\" JSON document");
+  }
   const json& doc = parsed.document;
   if (!doc.is_object()) {
     return fail("a setup must be a JSON object, got " + describeJson(doc));

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 
+#include "store/schema_check.h"
 #include "store/sqlite_statement.h"
 
 namespace fes::store {
@@ -138,6 +139,25 @@ Result<Store> Store::open(const std::string& path, const std::vector<Migration>&
   }
   if (file_version.value() > code_version) {
     return Error{newerSchemaMessage(path, file_version.value(), code_version)};
+  }
+  // a damaged file (truncated, overwritten pages) is refused before anything is written
+  if (tables.value() > 0) {
+    const Result<std::string> check = queryText(raw, "PRAGMA quick_check(1)");
+    if (!check) return Error{path + ": cannot read the database: " + check.error()};
+    if (check.value() != "ok") {
+      std::string found = check.value();  // SQLite's report has several lines: made one
+      for (char& ch : found) ch = ch == '\n' ? ' ' : ch;
+      return Error{path + ": the database is damaged (integrity check: " + found +
+                   "); the file was not changed"};
+    }
+    if (file_version.value() >= 1) {
+      const std::string mismatch =
+          schemaMismatch(raw, list, static_cast<int>(file_version.value()));
+      if (!mismatch.empty()) {
+        return Error{path + ": not a FES Cycle database of its schema version (" + mismatch +
+                     "); the file was not changed"};
+      }
+    }
   }
 
   // per-connection settings (foreign keys are off by default in SQLite)
