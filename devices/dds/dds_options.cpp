@@ -1,7 +1,8 @@
 #include "dds/dds_options.h"
 
 #include <charconv>
-#include <fstream>
+
+#include "dds/dds_profile_check.h"
 
 namespace fes::devices {
 
@@ -24,8 +25,8 @@ std::string parseDdsOptions(const std::optional<std::string>& domain,
     }
   }
   parsed.profile_path = profile ? *profile : loopbackProfilePath(resources_dir);
-  if (!std::ifstream(parsed.profile_path)) {
-    return "--dds-profile: cannot read '" + parsed.profile_path + "'";
+  if (std::string problem = checkDdsProfile(parsed.profile_path); !problem.empty()) {
+    return problem;
   }
   *out = parsed;
   return {};
