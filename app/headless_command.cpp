@@ -109,7 +109,9 @@ OpenResult openHeadlessRun(const std::string& out_dir, const Setup& setup,
   std::error_code ec;
   if (fs::exists(path, ec)) {
     auto opened = project::RiderProject::open(path);
-    if (!opened) return OpenError{opened.error(), false};
+    // a file that is not a usable project (damaged, not SQLite, another schema) is bad
+    // input: refused with exit 2, and the file is left as it was
+    if (!opened) return OpenError{opened.error(), true};
     project::RiderProject p = std::move(opened).value();
     auto current = p.currentRun();
     if (!current) return OpenError{current.error(), false};
@@ -160,6 +162,10 @@ OpenResult openHeadlessRun(const std::string& out_dir, const Setup& setup,
     chosen.how =
         "new run " + std::to_string(run.value()) + " in " + path + " (earlier runs are kept)";
     return chosen;
+  }
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) {
+    return OpenError{"--out = " + out_dir + " is a file; --out names a folder (created if needed)",
+                     true};
   }
   fs::create_directories(out_dir, ec);
   if (ec) return OpenError{"cannot create " + out_dir + ": " + ec.message(), false};

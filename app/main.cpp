@@ -25,6 +25,7 @@
 #include "wizard/gui_main.h"
 
 int main(int argc, char** argv) {
+  fes::app::dropRuntimeDirWarnings();
   {
     // the wizard: `--gui`, or no command-line arguments (GUI options aside) on a display
     QStringList raw;

@@ -8,11 +8,26 @@
 #include <QString>
 #include <QSvgRenderer>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 namespace fes::app {
 
 namespace {
+
+// Qt warns on stderr when XDG_RUNTIME_DIR is unset (root on a CI machine, a service) and
+// uses a folder of its own: a line that would stand before every message of the command,
+// the one line a refused input gets among them. Only that warning is dropped.
+QtMessageHandler previous_handler = nullptr;
+void dropRuntimeDirWarning(QtMsgType type, const QMessageLogContext& context,
+                           const QString& message) {
+  if (message.startsWith(QStringLiteral("QStandardPaths: XDG_RUNTIME_DIR not set"))) return;
+  if (previous_handler != nullptr) {
+    previous_handler(type, context, message);
+  } else {
+    std::fprintf(stderr, "%s\n", qPrintable(qFormatLogMessage(type, context, message)));
+  }
+}
 
 std::string renderAndSave(const std::string& svg, const std::string& path, int width_px) {
   QSvgRenderer renderer(QByteArray::fromStdString(svg));
@@ -72,6 +87,8 @@ std::string writePng(const std::string& svg, const std::string& path, int width_
   QGuiApplication temporary(argc, argv);
   return renderAndSave(svg, path, width_px);
 }
+
+void dropRuntimeDirWarnings() { previous_handler = qInstallMessageHandler(dropRuntimeDirWarning); }
 
 std::unique_ptr<QCoreApplication> createApplication(int& argc, char** argv, bool needs_png) {
   if (!needs_png) return std::make_unique<QCoreApplication>(argc, argv);

@@ -23,4 +23,9 @@ std::string writePng(const std::string& svg, const std::string& path, int width_
 // QCoreApplication. argc/argv must outlive it, as for any Qt application.
 std::unique_ptr<QCoreApplication> createApplication(int& argc, char** argv, bool needs_png);
 
+// Called first in main(): Qt's "XDG_RUNTIME_DIR not set" warning (root on a CI machine, a
+// service; Qt then uses a folder of its own) is dropped, so a refused input's message is
+// the one line on stderr. Every other Qt message still goes to the previous handler.
+void dropRuntimeDirWarnings();
+
 }  // namespace fes::app

@@ -71,6 +71,12 @@ int runTherapist(const QStringList& arguments) {
       std::cerr << "fescycle: --therapist: no project at " << file.toStdString() << "\n";
       return 2;
     }
+    // a file given on the command line that is no usable project: one line and exit 2, as
+    // for every other command, before a window opens
+    if (auto opened = project::RiderProject::open(file.toStdString()); !opened) {
+      std::cerr << "fescycle: --therapist: " << opened.error() << "\n";
+      return 2;
+    }
     files << file;
   }
   if (parser.isSet(projects)) {
