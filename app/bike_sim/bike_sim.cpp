@@ -185,6 +185,10 @@ void BikeSim::run(const std::atomic<bool>& quit) {
   Clock::time_point session_origin = start;
   Clock::time_point next = start;
   std::uint64_t crank_sequence = 0;
+  // the rider's time of the last sample taken: a loop turn that simulated no new physics
+  // step (two turns within one step, after a late wake-up) has no new sample to publish,
+  // and a repeated one under a new sequence number would look like a held crank
+  double taken_time_s = -std::numeric_limits<double>::infinity();
   double t = 0.0;
 
   while (!quit.load(std::memory_order_acquire)) {
@@ -198,6 +202,10 @@ void BikeSim::run(const std::atomic<bool>& quit) {
     // session control, in order, then the latches, then the newest command
     for (const msg::SessionControl& control : s.endpoint->takeControls()) {
       s.handle(control, now, &session_origin);
+      // a prepare restarts the rider's time at 0: its samples are new again
+      if (control.kind() == msg::SESSION_PREPARE) {
+        taken_time_s = -std::numeric_limits<double>::infinity();
+      }
       changed = true;
     }
     const std::string before = s.stop_reason;
@@ -232,7 +240,9 @@ void BikeSim::run(const std::atomic<bool>& quit) {
       s.crank_writer = nullptr;
     }
     const bool frozen = faults.freeze_at_s && t >= *faults.freeze_at_s;
-    if (const auto reading = cyclist.latest(); reading && s.crank_writer && !frozen) {
+    if (const auto reading = cyclist.latest();
+        reading && s.crank_writer && !frozen && reading->time_s != taken_time_s) {
+      taken_time_s = reading->time_s;
       msg::CrankState state;
       state.time_s(reading->time_s);
       state.crank_angle_deg(reading->crank_angle_deg);
