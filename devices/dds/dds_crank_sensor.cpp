@@ -1,9 +1,12 @@
 #include "dds/dds_crank_sensor.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "dds/dds_qos.h"
 #include "dds/latest_sample.h"
 #include "device_bus.h"
 
@@ -16,6 +19,30 @@ class DdsCrankSensor::Listener final : public dds::DataReaderListener {
     fescycle::msg::CrankState state;
     dds::InstanceHandle_t writer;
   };
+  using Clock = LatestSample<Newest>::Clock;
+  // the session's epoch (steady-clock ns; 0 = none): the prepare sent / acknowledged
+  std::atomic<Clock::rep> epoch_sent_ns{0};
+  std::atomic<Clock::rep> epoch_acknowledged_ns{0};
+
+  static Clock::time_point at(Clock::rep ns) { return Clock::time_point(Clock::duration(ns)); }
+  // the latest instant the sample can have been measured at on this clock (its arrival
+  // without an epoch)
+  Clock::time_point measuredBy(const fescycle::msg::CrankState& state,
+                               Clock::time_point arrived) const {
+    const Clock::rep acknowledged = epoch_acknowledged_ns.load(std::memory_order_acquire);
+    if (acknowledged == 0 || !std::isfinite(state.time_s())) return arrived;
+    return std::min(arrived, at(acknowledged) + std::chrono::duration_cast<Clock::duration>(
+                                                    std::chrono::duration<double>(state.time_s())));
+  }
+  // measured before the prepare was sent: an earlier session's sample. The tolerance: a
+  // simulated rig's time_s is its physics step at or after its wall time (up to one step
+  // ahead; 1/280 s for the shipped riders)
+  bool beforeEpoch(const fescycle::msg::CrankState& state, Clock::time_point arrived) const {
+    const Clock::rep sent = epoch_sent_ns.load(std::memory_order_acquire);
+    if (sent == 0) return false;
+    return !(std::chrono::duration<double>(state.time_s()) <=
+             arrived - at(sent) + std::chrono::milliseconds{10});
+  }
 
   void on_data_available(dds::DataReader* reader) override {
     fescycle::msg::CrankState state;
@@ -23,6 +50,16 @@ class DdsCrankSensor::Listener final : public dds::DataReaderListener {
     while (reader->take_next_sample(&state, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       received.fetch_add(1, std::memory_order_relaxed);
+      const auto arrived = Clock::now();
+      if (beforeEpoch(state, arrived)) {
+        earlier_session.fetch_add(1, std::memory_order_relaxed);
+        continue;
+      }
+      if (arrived - measuredBy(state, arrived) > kCrankDeadline) {
+        late.fetch_add(1, std::memory_order_relaxed);
+      } else {
+        last_fresh_ns.store(arrived.time_since_epoch().count(), std::memory_order_release);
+      }
       const auto previous = newest.load();
       // a new writer (the rig restarted) starts its own sequence
       if (previous && previous->sample.writer == info.publication_handle &&
@@ -30,7 +67,7 @@ class DdsCrankSensor::Listener final : public dds::DataReaderListener {
         discarded.fetch_add(1, std::memory_order_relaxed);
         continue;
       }
-      newest.store({state, info.publication_handle}, LatestSample<Newest>::Clock::now());
+      newest.store({state, info.publication_handle}, arrived);
     }
   }
   void on_requested_deadline_missed(dds::DataReader*,
@@ -52,6 +89,9 @@ class DdsCrankSensor::Listener final : public dds::DataReaderListener {
   std::atomic<std::uint64_t> received{0};
   std::atomic<std::uint64_t> discarded{0};
   std::atomic<std::uint64_t> deadlines_missed{0};
+  std::atomic<std::uint64_t> earlier_session{0};
+  std::atomic<std::uint64_t> late{0};
+  std::atomic<Clock::rep> last_fresh_ns{0};  // the newest arrival that was fresh; 0: none
 };
 
 DdsCrankSensor::DdsCrankSensor(DdsBus& bus, const WallSessionClock& clock)
@@ -74,6 +114,10 @@ std::optional<session::CrankReading> DdsCrankSensor::latest() {
   // loaded machine may run late
   const auto now = LatestSample<Listener::Newest>::Clock::now();
   if (now - newest->arrived > kCrankDeadline) return std::nullopt;
+  // measured too long ago, however recently it arrived (a delayed stream)
+  if (now - listener_->measuredBy(newest->sample.state, newest->arrived) > kCrankDeadline) {
+    return std::nullopt;
+  }
   session::CrankReading reading;
   reading.time_s = clock_.secondsAt(newest->arrived);
   reading.crank_angle_deg = newest->sample.state.crank_angle_deg();
@@ -88,11 +132,38 @@ DdsCrankSensor::Stats DdsCrankSensor::stats() const {
   s.received = listener_->received.load(std::memory_order_relaxed);
   s.discarded = listener_->discarded.load(std::memory_order_relaxed);
   s.deadlines_missed = listener_->deadlines_missed.load(std::memory_order_relaxed);
+  s.earlier_session = listener_->earlier_session.load(std::memory_order_relaxed);
+  s.late = listener_->late.load(std::memory_order_relaxed);
+  if (const auto fresh = listener_->last_fresh_ns.load(std::memory_order_acquire); fresh != 0) {
+    s.last_fresh_arrival = Listener::at(fresh);
+  }
   if (const auto newest = listener_->newest.load()) {
     s.newest_rig_time_s = newest->sample.state.time_s();
     s.newest_sequence = newest->sample.state.sequence_number();
+    s.newest_arrival = newest->arrived;
+    s.newest_age_ms = std::chrono::duration<double, std::milli>(
+                          LatestSample<Listener::Newest>::Clock::now() -
+                          listener_->measuredBy(newest->sample.state, newest->arrived))
+                          .count();
   }
   return s;
+}
+
+void DdsCrankSensor::beginSession(std::chrono::steady_clock::time_point sent,
+                                  std::chrono::steady_clock::time_point acknowledged) {
+  // the acknowledgement first: a reader between the two stores sees no epoch or the
+  // whole one (a half epoch only makes the age check lenient)
+  listener_->epoch_acknowledged_ns.store(0, std::memory_order_release);
+  listener_->epoch_sent_ns.store(sent.time_since_epoch().count(), std::memory_order_release);
+  listener_->epoch_acknowledged_ns.store(acknowledged.time_since_epoch().count(),
+                                         std::memory_order_release);
+  // the newest sample so far is an earlier session's
+  listener_->newest.clear();
+}
+
+void DdsCrankSensor::endSession() {
+  listener_->epoch_acknowledged_ns.store(0, std::memory_order_release);
+  listener_->epoch_sent_ns.store(0, std::memory_order_release);
 }
 
 }  // namespace fes::devices

@@ -4,6 +4,13 @@
 // arrived within the crank deadline (50 ms), or no live writer is matched: the safety
 // layer then stops stimulation as for stale data. Duplicates and samples older than the
 // newest (reordered) are discarded.
+// After beginSession (the rig acknowledged a prepare, which restarts its time_s at 0) a
+// sample is also judged by the rig's own time_s: one that could not have been measured
+// since the prepare (a time_s beyond the time since the prepare was sent: an earlier
+// session's, still in flight) is discarded, and one measured more than the crank deadline
+// ago is not reported (a delayed stream: its angle is no longer where the crank is). The
+// measurement instant is bounded from above by acknowledged + time_s, so a slow
+// acknowledgement makes the check more lenient, never a false stop.
 //
 // Threads: the listener (Fast DDS's thread) only stores; latest() on any thread.
 #include <atomic>
@@ -26,6 +33,12 @@ class DdsCrankSensor final : public session::CrankSensor {
   DdsCrankSensor& operator=(const DdsCrankSensor&) = delete;
 
   std::optional<session::CrankReading> latest() override;
+  // The rig's time_s restarted at 0 between `sent` (the prepare published) and
+  // `acknowledged` (its acknowledgement received). Any thread.
+  void beginSession(std::chrono::steady_clock::time_point sent,
+                    std::chrono::steady_clock::time_point acknowledged);
+  // No session epoch (a prepare not acknowledged): samples judged by arrival only.
+  void endSession();
 
   struct Stats {
     int matched_writers = 0;
@@ -33,6 +46,13 @@ class DdsCrankSensor final : public session::CrankSensor {
     std::uint64_t received = 0;   // samples taken from the reader
     std::uint64_t discarded = 0;  // duplicates and reordered (older than the newest)
     std::uint64_t deadlines_missed = 0;
+    std::uint64_t earlier_session = 0;  // measured before the session's prepare: discarded
+    std::uint64_t late = 0;             // older than the crank deadline on arrival
+    double newest_age_ms = -1.0;  // the newest sample's age bound now (-1: none; arrival-based
+                                  // without a session epoch)
+    std::optional<std::chrono::steady_clock::time_point> newest_arrival;
+    // when the newest sample that was fresh on arrival arrived (not a late one)
+    std::optional<std::chrono::steady_clock::time_point> last_fresh_arrival;
     double newest_rig_time_s = 0.0;  // the rig's own time_s of the newest sample
     std::uint64_t newest_sequence = 0;
   };

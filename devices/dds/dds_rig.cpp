@@ -14,6 +14,9 @@ namespace {
 constexpr std::chrono::milliseconds kAcknowledgeTimeout{2000};
 constexpr std::chrono::milliseconds kFirstSampleTimeout{1000};
 constexpr std::chrono::milliseconds kPoll{2};
+// how long a stale crank stream may take to come back before its stop cannot be cleared:
+// longer than the status deadline, so a dead bike also shows as not responding
+constexpr std::chrono::milliseconds kStreamBack{400};
 constexpr const char* kSimulatedRole = "bike-sim";
 
 }  // namespace
@@ -184,8 +187,15 @@ void DdsRig::rest(double seconds) {
 void DdsRig::prepareSession(double start_crank_deg) {
   safety_->stopAll();
   ++session_id_;
-  waitAcknowledged(publishControl(fescycle::msg::SESSION_PREPARE, start_crank_deg, 0.0),
-                   kAcknowledgeTimeout);
+  // the rig's time_s restarts between the prepare's publication and its acknowledgement:
+  // the sensor judges the samples' age by it from now on
+  const auto sent = std::chrono::steady_clock::now();
+  if (waitAcknowledged(publishControl(fescycle::msg::SESSION_PREPARE, start_crank_deg, 0.0),
+                       kAcknowledgeTimeout)) {
+    sensor_->beginSession(sent, std::chrono::steady_clock::now());
+  } else {
+    sensor_->endSession();
+  }
   // a latched stop holds (an e-stop pressed during the rest); only clearSafetyStop clears
   if (!safety_->latched()) {
     waitAcknowledged(publishControl(fescycle::msg::SESSION_START, 0.0, 0.0), kAcknowledgeTimeout);
@@ -205,6 +215,20 @@ bool DdsRig::clearSafetyStop() {
   // device that still reports a fault of its own (electrode, not responding) stays stopped
   const SafetyFault fault = safety_->fault();
   if (fault == SafetyFault::emergency_stop || fault == SafetyFault::lost_device) return false;
+  // stale crank data clears only when the stream is back: fresh samples and a responding
+  // stimulator within kStreamBack (a starved moment on a loaded machine), not a frozen,
+  // late or dead bike, which would stop every later session at its start
+  if (fault == SafetyFault::stale_crank_data) {
+    const auto back = [this] {
+      return sensor_->latest().has_value() &&
+             stimulator_->deviceFault() != "stimulator not responding";
+    };
+    const auto deadline = std::chrono::steady_clock::now() + kStreamBack;
+    while (!back()) {
+      if (std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(kPoll);
+    }
+  }
   if (fault == SafetyFault::device_fault) {
     const std::string device = stimulator_->deviceFault();
     if (device == "emergency stop" || device == "stimulator not responding" ||

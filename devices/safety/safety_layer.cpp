@@ -99,6 +99,7 @@ void SafetyLayer::stopDevice() {
 }
 
 void SafetyLayer::latch(SafetyFault reason, const std::string& detail) {
+  bool first = false;
   {
     // the fault is published BEFORE the stop: a send() forwarding meanwhile either lands
     // before this stop (and is stopped by it) or sees the latch after forwarding and stops
@@ -106,9 +107,20 @@ void SafetyLayer::latch(SafetyFault reason, const std::string& detail) {
     SafetyFault expected = SafetyFault::none;
     if (fault_.compare_exchange_strong(expected, reason, std::memory_order_acq_rel)) {
       fault_detail_ = detail;
+      first = true;
     }
   }
   device_.stopAll();
+  if (first) {
+    latched_at_ns_.store(std::chrono::steady_clock::now().time_since_epoch().count(),
+                         std::memory_order_release);
+  }
+}
+
+std::optional<std::chrono::steady_clock::time_point> SafetyLayer::latchedAt() const {
+  const auto ns = latched_at_ns_.load(std::memory_order_acquire);
+  if (ns == 0 || !latched()) return std::nullopt;
+  return std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(ns));
 }
 
 void SafetyLayer::emergencyStop(const std::string& cause) {
@@ -127,6 +139,7 @@ void SafetyLayer::reset() {
     const std::lock_guard lock(detail_mutex_);
     fault_.store(SafetyFault::none, std::memory_order_release);
     fault_detail_.clear();
+    latched_at_ns_.store(0, std::memory_order_release);
   }
   if (lapse_watchdog_) lapse_watchdog_->rearm();
   stopped_.store(false, std::memory_order_release);

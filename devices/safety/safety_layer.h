@@ -83,6 +83,9 @@ class SafetyLayer final : public session::Stimulator {
   const CommandLapseWatchdog* watchdog() const { return lapse_watchdog_.get(); }
 
   SafetyFault fault() const { return fault_.load(std::memory_order_acquire); }
+  // Any thread: when the latch in force stopped the device (steady clock, right after the
+  // device's stop returned); nothing while not latched. For measuring fault-to-off times.
+  std::optional<std::chrono::steady_clock::time_point> latchedAt() const;
   bool latched() const { return fault() != SafetyFault::none; }
   // Stimulator port: the latch's reason ("" while accepting commands), with the device's
   // or watchdog's text for those faults ("device fault: electrode off").
@@ -119,6 +122,7 @@ class SafetyLayer final : public session::Stimulator {
   std::optional<double> stall_since_s_;
   mutable std::mutex detail_mutex_;
   std::string fault_detail_;  // the latched fault's text, under detail_mutex_
+  std::atomic<std::chrono::steady_clock::rep> latched_at_ns_{0};  // 0: not latched
   // last: destroyed (its thread joined) before anything its callback touches
   std::unique_ptr<CommandLapseWatchdog> lapse_watchdog_;
 };
