@@ -23,18 +23,19 @@ void report(const PipelineOptions& o, Stage stage, double fraction, const std::s
 }
 
 // One session on the rig: rest, park the crank, ride. A safety stop is recorded and
-// cleared for the next session if the rig allows it; otherwise the method ends.
-Result<session::Recording> ride(session::SessionRig& rig, const Pattern& pattern,
-                                const std::string& name, double rest_s, double start_deg,
-                                const session::StimulationSettings& settings,
-                                const session::SessionOptions& session_options) {
+// cleared for the next session if the rig allows it; otherwise *run_ends says why the
+// method ends here (the recording so far is returned all the same).
+session::Recording ride(session::SessionRig& rig, const Pattern& pattern, const std::string& name,
+                        double rest_s, double start_deg,
+                        const session::StimulationSettings& settings,
+                        const session::SessionOptions& session_options, std::string* run_ends) {
   rig.rest(rest_s);
   rig.prepareSession(start_deg);
   session::RigPorts ports = rig.ports();
   session::Recording rec = session::runSession(pattern, name, settings, session_options, ports);
   if (rec.stopped_by_safety && !rig.clearSafetyStop()) {
-    return Error{name + ": stopped by the safety layer (" + rec.stop_reason +
-                 ") and the stop cannot be cleared; the method ends here"};
+    *run_ends = name + ": stopped by the safety layer (" + rec.stop_reason +
+                ") and the stop cannot be cleared; the method ends here";
   }
   return rec;
 }
@@ -162,13 +163,11 @@ Result<RiddenSession> ridePlannedSession(session::SessionRig& rig, const Pipelin
   so.on_sample = options.on_sample;
   const std::string name =
       "session " + std::to_string(planned.ordinal) + ": " + planned.adjustment.name;
-  auto rec = ride(rig, planned.pattern, name, planned.rest_before_s, planned.start_crank_deg,
-                  options.stimulation, so);
-  if (!rec) return Error{rec.error()};
   RiddenSession out;
   SessionResult& s = out.session;
   s.plan = planned;
-  s.recording = std::move(rec).value();
+  s.recording = ride(rig, planned.pattern, name, planned.rest_before_s, planned.start_crank_deg,
+                     options.stimulation, so, &out.run_ends);
   cadenceStatistics(s.recording, 0.5 * planned.seconds, &s.mean_rpm, &s.sd_rpm);
   session::TransitionOptions to = options.transitions;
   to.muscles = options.muscles;
@@ -231,10 +230,10 @@ Result<Evaluation> evaluateOnRider(session::SessionRig& rig, const PipelineOptio
   Evaluation e;
   e.label = label;
   e.pattern = pattern;
-  auto rec = ride(rig, e.pattern, "evaluation: " + e.label, options.evaluation_rest_s,
-                  options.evaluation_start_crank_deg, options.stimulation, eo);
-  if (!rec) return Error{rec.error()};
-  e.recording = std::move(rec).value();
+  std::string run_ends;
+  e.recording = ride(rig, e.pattern, "evaluation: " + e.label, options.evaluation_rest_s,
+                     options.evaluation_start_crank_deg, options.stimulation, eo, &run_ends);
+  if (!run_ends.empty()) return Error{run_ends};
   cadenceStatistics(e.recording, 5.0, &e.mean_rpm, &e.sd_rpm);
   return e;
 }
@@ -288,6 +287,7 @@ Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOp
     }
     auto ridden = ridePlannedSession(rig, options, planned);
     if (!ridden) return Error{ridden.error()};
+    if (!ridden->run_ends.empty()) return Error{ridden->run_ends};
     RiddenSession done = std::move(ridden).value();
     SessionResult& s = done.session;
     s.first_transition = out.transitions.size();

@@ -133,6 +133,10 @@ Result<std::vector<session::PlannedSession>> plannedSessions(const PipelineOptio
 struct RiddenSession {
   SessionResult session;
   std::vector<rl::LegTransition> transitions;
+  // non-empty: the session was stopped by the safety layer and the rig cannot clear the
+  // stop (a lost device, an emergency stop): why the method ends here. The recording is
+  // what was ridden until the stop.
+  std::string run_ends;
 };
 Result<RiddenSession> ridePlannedSession(session::SessionRig& rig, const PipelineOptions& options,
                                          const session::PlannedSession& planned);

@@ -61,6 +61,45 @@ store::SessionRecord sessionRecord(const detail::RunRows& rows, int ordinal,
   return rec;
 }
 
+// The pattern row of a planned session: the base itself, or a new session variant.
+Result<store::RowId> plannedPatternId(store::Store& db, const store::StoredPattern& base,
+                                      const session::PlannedSession& planned) {
+  if (planned.pattern == base.record.pattern) return base.id;
+  return db.insertPattern({planned.pattern, store::PatternOrigin::session_variant, base.id});
+}
+
+// Session k cut short before its stage completed: what it rode and why, in one
+// transaction, without a stage completion (schema 4); nothing when it rode no sample.
+Result<bool> keepStoppedEarly(store::Store& db, const detail::RunRows& rows, int k,
+                              const store::StoredPattern& base,
+                              const session::PlannedSession& planned,
+                              const pipeline::SessionResult& s, const std::string& cause) {
+  if (s.recording.samples.empty()) return true;
+  auto begun = db.beginTransaction();
+  if (!begun) return Error{begun.error()};
+  store::Store::Transaction transaction = std::move(begun).value();
+  auto pattern_id = plannedPatternId(db, base, planned);
+  if (!pattern_id) return Error{pattern_id.error()};
+  store::SessionRecord record =
+      sessionRecord(rows, k, pattern_id.value(), store::SessionKind::adjustment, planned.seconds,
+                    planned.start_crank_deg, s.mean_rpm, s.sd_rpm);
+  // a session stopped before its second half has no cadence statistics
+  if (!std::isfinite(s.mean_rpm) || !std::isfinite(s.sd_rpm)) {
+    record.mean_rpm.reset();
+    record.sd_rpm.reset();
+  }
+  record.stopped_early = cause;
+  if (auto id = db.insertSession(record, s.recording); !id) return Error{id.error()};
+  auto committed = transaction.commit();
+  if (!committed) return Error{committed.error()};
+  return true;
+}
+
+// the cause of a stop the rig cannot clear: a pressed emergency stop, else its devices lost
+std::string unclearedStopCause(const session::Recording& recording) {
+  return recording.stop_reason.rfind("emergency stop", 0) == 0 ? "emergency stop" : "devices lost";
+}
+
 }  // namespace
 
 Result<StageOutcome> sessionStage(RiderProject& project, store::RowId run, session::SessionRig& rig,
@@ -89,7 +128,22 @@ Result<StageOutcome> sessionStage(RiderProject& project, store::RowId run, sessi
   auto ridden = pipeline::ridePlannedSession(rig, options, planned);
   if (!ridden) return Error{ridden.error()};
   const double wall_s = secondsSince(t0);
-  if (cancelled(context)) return cancelledOutcome(at);
+  if (cancelled(context)) {
+    const std::string cause = context.stop_cause ? context.stop_cause() : std::string();
+    if (!cause.empty()) {
+      auto kept =
+          keepStoppedEarly(db, rows.value(), k, base.value(), planned, ridden->session, cause);
+      if (!kept) return Error{kept.error()};
+    }
+    return cancelledOutcome(at);
+  }
+  if (!ridden->run_ends.empty()) {
+    const std::string cause = unclearedStopCause(ridden->session.recording);
+    auto kept =
+        keepStoppedEarly(db, rows.value(), k, base.value(), planned, ridden->session, cause);
+    if (!kept) return Error{ridden->run_ends + "; keeping what it rode failed: " + kept.error()};
+    return Error{ridden->run_ends};
+  }
   const pipeline::SessionResult& s = ridden->session;
   const std::string summary = s.recording.session + ": " +
                               std::to_string(static_cast<int>(std::lround(s.mean_rpm))) + " RPM";
@@ -97,13 +151,9 @@ Result<StageOutcome> sessionStage(RiderProject& project, store::RowId run, sessi
   auto done = detail::commitStage(
       db, {run, "session", k, wall_s, summary, std::nullopt},
       [&]() -> Result<std::optional<store::RowId>> {
-        store::RowId pattern_id = base->id;
-        if (!(planned.pattern == base->record.pattern)) {
-          auto id = db.insertPattern(
-              {planned.pattern, store::PatternOrigin::session_variant, base->id});
-          if (!id) return Error{id.error()};
-          pattern_id = id.value();
-        }
+        auto planned_id = plannedPatternId(db, base.value(), planned);
+        if (!planned_id) return Error{planned_id.error()};
+        const store::RowId pattern_id = planned_id.value();
         auto session_id = db.insertSession(
             sessionRecord(rows.value(), k, pattern_id, store::SessionKind::adjustment,
                           planned.seconds, planned.start_crank_deg, s.mean_rpm, s.sd_rpm),

@@ -29,6 +29,11 @@ struct StageContext {
   // angle), for the live trace and the dial's crank marker
   std::function<void(double time_s, double cadence_rpm, double crank_angle_deg)> ride;
   const std::atomic<bool>* cancel = nullptr;
+  // session only: why *cancel was set ("SIGINT", "SIGTERM"; one of
+  // store::kStoppedEarlyCauses). Set: a cancelled session keeps what it rode so far as a
+  // stopped-early session with that cause (not one of the run's sessions). Unset or "":
+  // nothing of a cancelled session is kept.
+  std::function<std::string()> stop_cause;
 };
 
 // What a completed stage reports (besides what it stored).
@@ -55,7 +60,10 @@ struct StageOutcome {
 // session k (the next one, nextStage().session_ordinal): rests, parks the crank, rides the
 // k-th planned variant on the rig; stores the session with its samples, its transitions
 // and, for a virtual rig, the rig's state after it (so a resumed run rides on as if never
-// stopped). Re-riding a finished session is refused.
+// stopped). Re-riding a finished session is refused. A session cut short (cancelled with
+// a context.stop_cause, or stopped by the safety layer with a stop the rig cannot clear:
+// an error then) is kept as stopped early (schema 4): its samples and cause, no stage
+// completion, so the next call rides session k again.
 [[nodiscard]] Result<StageOutcome> sessionStage(RiderProject& project, store::RowId run,
                                                 session::SessionRig& rig,
                                                 const StageContext& context);

@@ -24,7 +24,11 @@ Recording runSession(const Pattern& pattern, const std::string& name,
     rig.clock->waitUntil(t);
     if (options.cancel && options.cancel->load()) {
       rig.stimulator->stopAll();
-      rec.stop_reason = "cancelled";
+      // a cancellation that came with a safety stop (a signal stops the layer first) is
+      // recorded as that stop: what turned the stimulation off
+      const std::string latched = rig.stimulator->stopReason();
+      rec.stopped_by_safety = !latched.empty();
+      rec.stop_reason = latched.empty() ? "cancelled" : latched;
       break;
     }
     RecordingSample s;

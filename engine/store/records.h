@@ -98,7 +98,14 @@ struct SessionRecord {
   double start_crank_deg = 0.0;            // [0, 360)
   bool assisted = false;                   // an assisting push was used at the start
   std::optional<double> mean_rpm, sd_rpm;  // over the samples the caller counts
+  // schema 4: "" for a ride that is its stage's output; else why it was cut short before
+  // its stage completed (kept, never counted): one of kStoppedEarlyCauses
+  std::string stopped_early;
 };
+
+// the causes schema 4 accepts for SessionRecord::stopped_early
+inline constexpr const char* kStoppedEarlyCauses[] = {"SIGINT", "SIGTERM", "devices lost",
+                                                      "emergency stop"};
 
 struct StoredSession {
   RowId id = 0;

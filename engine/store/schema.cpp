@@ -252,6 +252,16 @@ ALTER TABLE notes ADD COLUMN session_id INTEGER REFERENCES sessions(id);
 CREATE INDEX notes_session_id ON notes(session_id);
 )sql";
 
+// Version 4: a session cut short before its stage completed (a signal, the rig's devices
+// lost, an emergency stop that ends the run) is kept with what was ridden until then and
+// why: stopped_early names the cause ('' for a ride that is its stage's output). Such a row
+// has no stage completion, so it is not one of the run's sessions (a rerun rides that
+// session again) and fine-tuning never reads it; the session history lists it.
+constexpr std::string_view kVersion4 = R"sql(
+ALTER TABLE sessions ADD COLUMN stopped_early TEXT NOT NULL DEFAULT '' CHECK (stopped_early IN
+  ('', 'SIGINT', 'SIGTERM', 'devices lost', 'emergency stop'));
+)sql";
+
 #undef FES_CREATED_AT
 
 }  // namespace
@@ -270,6 +280,10 @@ const std::vector<Migration>& migrations() {
        "therapist's workspace: pattern approvals (kept, revocable), therapist edits with their "
        "stimulation settings, notes about a session",
        kVersion3},
+      {4,
+       "sessions stopped early (a signal, the devices lost, an emergency stop) kept with their "
+       "cause, not counted as the run's sessions",
+       kVersion4},
   };
   return all;
 }

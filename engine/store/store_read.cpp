@@ -97,7 +97,8 @@ Result<StoredSession> Store::loadSession(RowId id) const {
   Statement select(db_.get(),
                    "SELECT created_at, pipeline_run_id, ordinal, label, pattern_id, rider_id, "
                    "kind, planned_s, start_crank_deg, sample_period_s, assisted, mean_rpm, "
-                   "sd_rpm, stopped_by_safety, stop_reason FROM sessions WHERE id = ?1");
+                   "sd_rpm, stopped_by_safety, stop_reason, stopped_early FROM sessions "
+                   "WHERE id = ?1");
   if (!select.prepared()) return failure("load session");
   select.bind(1, id);
   const int rc = select.step();
@@ -122,6 +123,7 @@ Result<StoredSession> Store::loadSession(RowId id) const {
   record.assisted = select.columnInt(10) != 0;
   record.mean_rpm = select.columnOptionalDouble(11);
   record.sd_rpm = select.columnOptionalDouble(12);
+  record.stopped_early = select.columnText(15);
   session::Recording& recording = stored.recording;
   recording.session = select.columnText(3);
   recording.sample_period_s = select.columnDouble(9);

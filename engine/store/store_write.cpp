@@ -32,8 +32,8 @@ constexpr const char* kInsertTrainingRun =
 constexpr const char* kInsertSession =
     "INSERT INTO sessions (pipeline_run_id, ordinal, label, pattern_id, rider_id, kind, "
     "planned_s, start_crank_deg, sample_period_s, assisted, mean_rpm, sd_rpm, "
-    "stopped_by_safety, stop_reason) "
-    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)";
+    "stopped_by_safety, stop_reason, stopped_early) "
+    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15)";
 constexpr const char* kInsertSample =
     "INSERT INTO session_samples (session_id, sample_index, time_s, crank_angle_deg, "
     "cadence_rpm, stim_quadriceps_right, stim_hamstrings_right, stim_gluteus_maximus_right, "
@@ -184,6 +184,7 @@ Result<RowId> Store::insertSession(const SessionRecord& record,
   session.bind(12, record.sd_rpm);
   session.bind(13, recording.stopped_by_safety);
   session.bind(14, recording.stop_reason);
+  session.bind(15, record.stopped_early);
   if (session.step() != SQLITE_DONE) return failure(what);
   const RowId session_id = sqlite3_last_insert_rowid(db_.get());
 
