@@ -4,4 +4,8 @@ namespace fes::app {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;       // a run-time failure (I/O, internal error)
 inline constexpr int kExitInvalidInput = 2;  // bad arguments or input files
+// --headless: a session stopped by the safety layer with a stop the rig cannot clear (its
+// devices lost, an emergency stop); stimulation is off, the session so far is kept as
+// stopped early, and the same command continues the run from that session
+inline constexpr int kExitSafetyStop = 3;
 }  // namespace fes::app

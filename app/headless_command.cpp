@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "emg/emg_recording.h"
 #include "exit_codes.h"
 #include "headless_rig.h"
+#include "headless_stop.h"
 #include "interrupt_stop.h"
 #include "pattern_text.h"
 #include "pipeline/pipeline.h"
@@ -180,8 +182,8 @@ OpenResult openHeadlessRun(const std::string& out_dir, const Setup& setup,
 }
 
 // What the stage in progress has ridden so far, sample by sample, with the stimulation
-// the safety layer forwarded: kept in DIR/interrupted/ when a signal interrupts the stage
-// (a cancelled stage commits nothing to the project, so the next run rides it again).
+// the safety layer forwarded (the test hook's sample count; a session cut short is kept
+// by its stage in the project as stopped early, app/headless_stop.h).
 struct RideSoFar {
   project::NextStage stage;
   session::Recording recording;
@@ -221,7 +223,8 @@ struct TestWaitHook {
 // build time (for the report). Stops after the stage in progress when *cancel is set.
 Result<double> runStages(project::RiderProject& p, store::RowId run, session::SessionRig& rig,
                          const std::atomic<bool>* cancel, devices::SafetyLayer& layer,
-                         const session::StimulationSettings& stimulation, RideSoFar* so_far) {
+                         const session::StimulationSettings& stimulation, RideSoFar* so_far,
+                         const std::function<std::string()>& stop_cause) {
   project::TestKillHook kill_hook;
   const TestWaitHook wait_hook;
   for (;;) {
@@ -234,6 +237,7 @@ Result<double> runStages(project::RiderProject& p, store::RowId run, session::Se
     const auto t0 = std::chrono::steady_clock::now();
     project::StageContext context;
     context.cancel = cancel;
+    context.stop_cause = stop_cause;  // a session cut short by a signal is kept, with it
     so_far->stage = next.value();
     so_far->recording = {};
     so_far->recording.session = name;
@@ -315,83 +319,6 @@ Result<std::string> noteApprovedBase(const project::RiderProject& p, store::RowI
   }
   report["approved_base"] = base;
   return report.dump(2) + "\n";
-}
-
-// A signal ended the run: the stimulation was stopped first (on the signal), the stage in
-// progress committed nothing (its partial ride is kept in DIR/interrupted/, with its stop
-// cause and the command the stimulator was left with); the completed stages stay in the
-// project and the same command continues from the interrupted stage.
-int reportInterruption(const InterruptStop& interrupt, const RideSoFar& so_far,
-                       const devices::SafetyLayer& layer, const std::string& out_dir,
-                       const project::NextStage& next) {
-  namespace fs = std::filesystem;
-  const int signal = interrupt.signal();
-  const auto stopped_at = interrupt.stoppedAt();
-  const double stop_ms =
-      std::chrono::duration<double, std::milli>(stopped_at - interrupt.receivedAt()).count();
-  const session::StimulationCommand& last = layer.lastSent();
-  double max_current_mA = 0.0;
-  for (const auto& p : last.channels) max_current_mA = std::max(max_current_mA, p.current_mA);
-  const std::string stage = stageText(next);
-  const bool rode = !so_far.recording.samples.empty() && so_far.stage.stage == next.stage &&
-                    so_far.stage.session_ordinal == next.session_ordinal;
-  std::string kept = "nothing of it stored";
-  if (rode) {
-    session::Recording rec = so_far.recording;
-    rec.stopped_by_safety = true;
-    rec.stop_reason = layer.stopReason();
-    std::string base = stage;
-    std::replace(base.begin(), base.end(), ' ', '_');
-    const fs::path dir = fs::path(out_dir) / "interrupted";
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    nlohmann::ordered_json meta;
-    meta["format"] = "fescycle.interrupted-ride/1";
-    meta["stage"] = stage;
-    meta["signal"] = signalName(signal);
-    meta["stop_reason"] = rec.stop_reason;
-    meta["samples"] = rec.samples.size();
-    meta["last_sample_s"] = rec.samples.back().time_s;
-    meta["stop_after_signal_ms"] = stop_ms;
-    nlohmann::ordered_json channels = nlohmann::ordered_json::array();
-    for (const auto& p : last.channels) {
-      channels.push_back({{"current_mA", p.current_mA}, {"pulse_width_us", p.pulse_width_us}});
-    }
-    meta["command_after_stop"] = channels;
-    meta["committed_to_project"] = false;
-    // each file written whole, then renamed into place
-    const auto write = [](const fs::path& path, const std::string& text) {
-      const fs::path tmp = path.string() + ".tmp";
-      {
-        std::ofstream out(tmp, std::ios::trunc);
-        out << text;
-        if (!out) return false;
-      }
-      std::error_code rename_ec;
-      fs::rename(tmp, path, rename_ec);
-      return !rename_ec;
-    };
-    if (write(dir / (base + ".csv"), session::toCsv(rec)) &&
-        write(dir / (base + ".json"), meta.dump(2) + "\n")) {
-      kept = std::to_string(rec.samples.size()) + " samples to " +
-             std::to_string(rec.samples.back().time_s).substr(0, 5) + " s kept in " +
-             (dir / (base + ".csv")).string() + " (not in the project)";
-    } else {
-      kept = "its samples could not be written to " + dir.string();
-    }
-  }
-  std::cerr << "fescycle: " << signalName(signal) << ": all channels stopped "
-            << std::to_string(stop_ms).substr(0, 5) << " ms after the signal (largest current now "
-            << max_current_mA << " mA; " << layer.stopReason() << "); " << stage << " interrupted, "
-            << kept
-            << "; completed stages are in the project: run the same command to continue from "
-            << stage << "\n";
-  const double exit_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - stopped_at)
-          .count();
-  std::cerr << "fescycle: exiting " << std::to_string(exit_ms).substr(0, 5)
-            << " ms after the stop\n";
-  return exitCodeFor(signal);
 }
 
 }  // namespace
@@ -527,12 +454,19 @@ int runHeadlessCommand(const QStringList& arguments) {
     cancel.store(true);
   });
   if (!interrupt.error().empty()) return failure(interrupt.error());
-  const auto ran = runStages(session.project, session.run, *rig.value(), &cancel, layer,
-                             options.stimulation, &so_far);
+  const auto ran =
+      runStages(session.project, session.run, *rig.value(), &cancel, layer, options.stimulation,
+                &so_far, [&interrupt] { return signalName(interrupt.signal()); });
   if (interrupt.signal() != 0) {
     auto next = project::nextStage(session.project, session.run);
     if (!next) return failure(next.error());
-    return reportInterruption(interrupt, so_far, layer, out_dir, next.value());
+    return reportInterruption(interrupt, layer, session.project, session.run, next.value());
+  }
+  if (!ran && layer.latched()) {
+    // a safety stop the rig cannot clear (the bus's devices lost): kept, said, exit 3
+    auto next = project::nextStage(session.project, session.run);
+    if (!next) return failure(next.error());
+    return reportSafetyStop(*rig.value(), session.project, session.run, next.value(), ran.error());
   }
   if (!ran) return failure(ran.error());
 

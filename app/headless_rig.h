@@ -3,6 +3,7 @@
 // cyclist, or whatever bike and stimulator answer on the DDS device bus. Either way a
 // SessionRig whose stimulator port is the safety layer, reachable as safety().
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/result.h"
@@ -10,6 +11,10 @@
 #include "safety/safety_layer.h"
 #include "session/rig_ports.h"
 #include "setup/setup.h"
+
+namespace fes::devices {
+class DdsRig;
+}
 
 namespace fes::app {
 
@@ -31,12 +36,27 @@ class HeadlessRig final : public session::SessionRig {
   std::optional<std::string> saveState() const override { return rig_->saveState(); }
   bool restoreState(const std::string& state) override { return rig_->restoreState(state); }
   devices::SafetyLayer& safety() { return *layer_; }
+  const devices::SafetyLayer& safety() const { return *layer_; }
+
+  // How fast a latched stop turned the channels off: from the fault's onset as this side
+  // saw it (stale crank data: the last crank sample that arrived fresh, or the session's
+  // start when none did; a device fault: the stimulator's last status) to the latch that
+  // stopped the device. Nothing when not latched or the rig cannot say (virtual cyclist).
+  struct StopTiming {
+    double onset_to_off_ms = 0.0;
+    std::string onset;  // "the last fresh crank sample", ...
+  };
+  std::optional<StopTiming> stopTiming() const;
+  // The crank stream as received (DDS): "crank samples received 2143, late 0, ..."; "" else.
+  std::string busState() const;
 
  private:
-  HeadlessRig(std::unique_ptr<session::SessionRig> rig, devices::SafetyLayer& layer)
-      : rig_(std::move(rig)), layer_(&layer) {}
+  HeadlessRig(std::unique_ptr<session::SessionRig> rig, devices::SafetyLayer& layer,
+              devices::DdsRig* dds = nullptr)
+      : rig_(std::move(rig)), layer_(&layer), dds_(dds) {}
   std::unique_ptr<session::SessionRig> rig_;
   devices::SafetyLayer* layer_;
+  devices::DdsRig* dds_;  // the rig_ when it is on the bus
 };
 
 }  // namespace fes::app

@@ -1,11 +1,13 @@
 // `fescycle --headless --out DIR` on SIGTERM / SIGINT during a session: all channels are
 // stopped first (the safety layer's emergency path, with the cause "interrupted by
 // SIGINT"), then the run ends with exit 128 + N (143 / 130), the completed sessions intact
-// in the project, the interrupted session's samples so far kept in DIR/interrupted/ with
-// its stop cause and the all-zero command the stimulator was left with; a rerun of the
-// same command rides the interrupted session again and completes. The signal is sent from
-// this process while the session thread waits, stimulating, at a known sample
-// (FESCYCLE_TEST_WAIT_AT, app/headless_command.cpp). Reduced budget as test_headless_resume.
+// in the project, the interrupted session's samples so far kept IN THE PROJECT as a
+// stopped-early session (schema 4) with its cause (SIGTERM / SIGINT) and its safety stop,
+// not counted as one of the run's sessions; a rerun of the same command rides the
+// interrupted session again and completes with exactly ten sessions, and the fine-tuning
+// uses the transitions of those ten only. The signal is sent from this process while the
+// session thread waits, stimulating, at a known sample (FESCYCLE_TEST_WAIT_AT,
+// app/headless_command.cpp). Reduced budget as test_headless_resume.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -97,40 +99,48 @@ fes::store::Store openDb(const fs::path& out) {
   return std::move(db).value();
 }
 
-// The interrupted ride kept in DIR/interrupted: its stop cause, and the command left
-void expectInterruptedRide(const fs::path& out, const std::string& stage, int samples,
-                           const std::string& cause) {
-  const fs::path json = out / "interrupted" / (stage + ".json");
-  ASSERT_TRUE(fs::exists(json)) << json;
-  const auto meta = nlohmann::json::parse(fes::testing::slurp(json));
-  EXPECT_EQ(meta["stop_reason"], "emergency stop: interrupted by " + cause);
-  EXPECT_EQ(meta["samples"], samples);
-  EXPECT_EQ(meta["committed_to_project"], false);
-  ASSERT_EQ(meta["command_after_stop"].size(), 6u);
-  for (const auto& channel : meta["command_after_stop"]) {
-    EXPECT_EQ(channel["current_mA"], 0.0);
-    EXPECT_EQ(channel["pulse_width_us"], 0.0);
+// The run's session rows: the completed ones (a stage's output) and the stopped-early ones
+struct SessionRows {
+  std::vector<fes::store::StoredSession> completed, stopped_early;
+};
+SessionRows sessionRows(const fs::path& out) {
+  fes::store::Store db = openDb(out);
+  SessionRows rows;
+  const std::vector<fes::store::RowId> ids = db.sessionIds(1).value();
+  for (const auto id : ids) {
+    auto s = db.loadSession(id);
+    EXPECT_TRUE(s) << s.error();
+    if (!s) continue;
+    (s->record.stopped_early.empty() ? rows.completed : rows.stopped_early).push_back(s.value());
   }
-  // the samples so far: a header and one row each, stimulating before the stop
-  std::istringstream csv(fes::testing::slurp(out / "interrupted" / (stage + ".csv")));
-  std::string line;
-  int rows = 0;
+  return rows;
+}
+
+// The interrupted ride kept in the project: session `ordinal`, its `samples` samples
+// (stimulating at the last one: the hook waits while stimulating), the signal as its cause
+// and the layer's emergency stop as what stopped it; no transitions, no stage completion.
+void expectInterruptedRide(const fs::path& out, const fes::store::StoredSession& s, int ordinal,
+                           int samples, const std::string& cause) {
+  EXPECT_EQ(s.record.ordinal, ordinal);
+  EXPECT_EQ(s.record.stopped_early, cause);
+  EXPECT_TRUE(s.recording.stopped_by_safety);
+  EXPECT_EQ(s.recording.stop_reason, "emergency stop: interrupted by " + cause);
+  ASSERT_EQ(s.recording.samples.size(), static_cast<size_t>(samples));
   double last_stimulation = 0.0;
-  std::getline(csv, line);
-  EXPECT_EQ(line.rfind("time_s,crank_angle_deg,cadence_rpm", 0), 0u) << line;
-  while (std::getline(csv, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    ++rows;
-    std::istringstream fields(line);
-    std::string field;
-    double sum = 0.0;
-    for (int column = 0; std::getline(fields, field, ',') && column < 9; ++column) {
-      if (column >= 3) sum += std::stod(field);
-    }
-    last_stimulation = sum;
+  for (int g = 0; g < fes::kMuscleGroupCount; ++g) {
+    last_stimulation += s.recording.samples.back().stimulation_right[static_cast<size_t>(g)] +
+                        s.recording.samples.back().stimulation_left[static_cast<size_t>(g)];
   }
-  EXPECT_EQ(rows, samples);
   EXPECT_GT(last_stimulation, 0.0) << "the hook waits while stimulating";
+  EXPECT_NEAR(s.recording.samples.back().time_s, (samples - 1) * 0.025, 1e-9);
+  fes::store::Store db = openDb(out);
+  EXPECT_TRUE(db.transitions(s.id).value().empty()) << "never fine-tuning data";
+  const auto completions = db.stageCompletions(1).value();
+  for (const auto& c : completions) {
+    EXPECT_FALSE(c.record.output_id && *c.record.output_id == s.id && c.record.stage == "session")
+        << "not a completed session";
+  }
+  EXPECT_FALSE(fs::exists(out / "interrupted")) << "the project keeps it; no side files";
 }
 
 TEST(HeadlessSignal, StopsFirstKeepsTheDataAndTheRerunCompletes) {
@@ -142,10 +152,14 @@ TEST(HeadlessSignal, StopsFirstKeepsTheDataAndTheRerunCompletes) {
               term.exit_code, term.signal_to_exit_ms);
   EXPECT_EQ(term.exit_code, 143) << term.err;
   EXPECT_NE(term.err.find("SIGTERM: all channels stopped"), std::string::npos) << term.err;
-  expectInterruptedRide(out, "session_2", 60, "SIGTERM");
+  EXPECT_NE(term.err.find("60 samples to "), std::string::npos) << term.err;
+  EXPECT_NE(term.err.find("kept in the project as stopped-early session"), std::string::npos)
+      << term.err;
   {
-    fes::store::Store db = openDb(out);
-    EXPECT_EQ(db.sessionIds(1).value().size(), 1u) << "session 1 kept, nothing of session 2";
+    const SessionRows rows = sessionRows(out);
+    EXPECT_EQ(rows.completed.size(), 1u) << "session 1 completed";
+    ASSERT_EQ(rows.stopped_early.size(), 1u) << "session 2 kept as stopped early";
+    expectInterruptedRide(out, rows.stopped_early[0], 2, 60, "SIGTERM");
   }
   // the rerun rides session 2 again; SIGINT in session 4, sample 100
   const Interrupted sigint = runAndSignal(out, "session:4:100", SIGINT);
@@ -162,35 +176,55 @@ TEST(HeadlessSignal, StopsFirstKeepsTheDataAndTheRerunCompletes) {
     std::printf("fescycle reported: %s\n",
                 sigint.err.substr(at, sigint.err.find(" after the signal", at) - at).c_str());
   }
-  expectInterruptedRide(out, "session_4", 100, "SIGINT");
   std::vector<fes::store::RowId> before;
   std::vector<std::string> before_csv;
   {
-    fes::store::Store db = openDb(out);
-    before = db.sessionIds(1).value();
-    EXPECT_EQ(before.size(), 3u) << "sessions 1-3 committed, nothing of session 4";
-    for (const auto id : before) {
-      const auto s = db.loadSession(id);
-      ASSERT_TRUE(s) << s.error();
+    const SessionRows rows = sessionRows(out);
+    ASSERT_EQ(rows.stopped_early.size(), 2u);
+    expectInterruptedRide(out, rows.stopped_early[1], 4, 100, "SIGINT");
+    EXPECT_EQ(rows.completed.size(), 3u) << "sessions 1-3 committed, session 4 stopped early";
+    for (const auto& s : rows.completed) {
       // ridden whole (a session may end on its own safety stop, e.g. a crank stall on
       // this reduced budget), never by the signal
-      EXPECT_EQ(s->recording.stop_reason.find("interrupted"), std::string::npos)
-          << s->recording.stop_reason;
-      before_csv.push_back(fes::session::toCsv(s->recording));
+      EXPECT_EQ(s.recording.stop_reason.find("interrupted"), std::string::npos)
+          << s.recording.stop_reason;
+      before.push_back(s.id);
+      before_csv.push_back(fes::session::toCsv(s.recording));
     }
   }
   // the same command once more completes the run, sessions 1-3 untouched
   const Interrupted done = runAndSignal(out, "", 0);
   ASSERT_EQ(done.exit_code, 0) << done.err;
   EXPECT_NE(done.err.find("next: session 4"), std::string::npos) << done.err;
-  fes::store::Store db = openDb(out);
-  const auto ids = db.sessionIds(1).value();
-  ASSERT_EQ(ids.size(), 10u + 2u);  // ten sessions, two evaluations
+  const SessionRows rows = sessionRows(out);
+  ASSERT_EQ(rows.completed.size(), 10u + 2u);  // ten sessions, two evaluations
+  EXPECT_EQ(rows.stopped_early.size(), 2u) << "the interrupted rides stay kept";
   for (size_t k = 0; k < before.size(); ++k) {
-    EXPECT_EQ(ids[k], before[k]);
-    EXPECT_EQ(fes::session::toCsv(db.loadSession(ids[k])->recording), before_csv[k])
+    EXPECT_EQ(rows.completed[k].id, before[k]);
+    EXPECT_EQ(fes::session::toCsv(rows.completed[k].recording), before_csv[k])
         << "session " << k + 1 << " untouched";
   }
+  // exactly ten sessions completed, and the fine-tuning ran on their transitions only
+  fes::store::Store db = openDb(out);
+  std::size_t ten_sessions_transitions = 0;
+  int session_stages = 0;
+  std::string finetune_summary;
+  const auto completions = db.stageCompletions(1).value();
+  for (const auto& c : completions) {
+    if (c.record.stage == "session") {
+      ++session_stages;
+      ten_sessions_transitions += db.transitions(*c.record.output_id).value().size();
+    }
+    if (c.record.stage == "finetuning") finetune_summary = c.record.summary;
+  }
+  EXPECT_EQ(session_stages, 10);
+  // one row per leg and step; the summary counts the per-leg transitions
+  std::printf("fine-tuning: \"%s\"; the ten sessions hold %zu transition rows\n",
+              finetune_summary.c_str(), ten_sessions_transitions);
+  EXPECT_NE(
+      finetune_summary.find(" on " + std::to_string(ten_sessions_transitions) + " transitions"),
+      std::string::npos)
+      << finetune_summary;
   EXPECT_TRUE(fs::exists(out / "report.json"));
 }
 
