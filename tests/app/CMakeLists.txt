@@ -98,6 +98,16 @@ target_compile_definitions(test_stim_bridge PRIVATE
 add_dependencies(test_stim_bridge fescycle-stim-bridge)
 gtest_discover_tests(test_stim_bridge DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS dds RUN_SERIAL ON)
 
+# Issue 17 acceptance 2: the malformed inputs of tests/bad_input/cases.json through the binary
+# (exit 2, one line naming file / field / range, nothing written); databases made at test time.
+add_executable(test_bad_input test_bad_input.cpp)
+target_link_libraries(test_bad_input PRIVATE fescycle_engine fes_warnings SQLite::SQLite3
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_bad_input PRIVATE
+  FES_BIN="$<TARGET_FILE:fescycle>" FES_BAD_INPUT_DIR="${PROJECT_SOURCE_DIR}/tests/bad_input")
+add_dependencies(test_bad_input fescycle)
+gtest_discover_tests(test_bad_input DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
 # `fescycle --headless` killed 20+ times (SIGKILL from outside at random points, and the
 # test hook inside commits and between output steps), each followed by the same command.
 add_executable(test_crash_campaign test_crash_campaign.cpp)

@@ -1,0 +1,1 @@
+{"dds": "this is JSON"}
