@@ -75,6 +75,10 @@ foreach(test_source IN LISTS FES_DDS_APP_TESTS)
     target_compile_definitions(${test_name} PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
     add_dependencies(${test_name} fescycle)
   endif()
+  if(test_name STREQUAL "test_dds_bus_faults")  # fescycle --headless --devices dds as a child
+    target_compile_definitions(${test_name} PRIVATE FES_BIN="$<TARGET_FILE:fescycle>")
+    add_dependencies(${test_name} fescycle)
+  endif()
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${labels} RUN_SERIAL ON)
 endforeach()
 

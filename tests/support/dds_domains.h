@@ -21,12 +21,13 @@ struct DdsDomainRange {
 inline constexpr DdsDomainRange kStimBridgeDomains{1, 96, 8};     // test_stim_bridge
 inline constexpr DdsDomainRange kForeignReaderDomains{97, 1, 1};  // test_dds_foreign_reader
 inline constexpr DdsDomainRange kDdsStudyDomains{98, 2, 1};       // test_dds_study_headless
-inline constexpr DdsDomainRange kBikeSimDomains{100, 130, 5};     // test_dds_bike_sim
+inline constexpr DdsDomainRange kBikeSimDomains{100, 110, 5};     // test_dds_bike_sim
+inline constexpr DdsDomainRange kBusFaultsDomains{210, 20, 2};    // test_dds_bus_faults
 inline constexpr DdsDomainRange kWizardDdsRigDomains{230, 3, 1};  // tests/ui/test_wizard_dds_rig
 
 inline constexpr DdsDomainRange kAllDdsTestDomains[] = {kStimBridgeDomains, kForeignReaderDomains,
-                                                        kDdsStudyDomains, kBikeSimDomains,
-                                                        kWizardDdsRigDomains};
+                                                        kDdsStudyDomains,   kBikeSimDomains,
+                                                        kBusFaultsDomains,  kWizardDdsRigDomains};
 
 constexpr bool disjointAndInPortRange(const DdsDomainRange* ranges, int n) {
   for (int i = 0; i < n; ++i) {
