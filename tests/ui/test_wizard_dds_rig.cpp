@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <QRadioButton>
+#include <QTreeWidget>
 #include <QtTest>
 #include <algorithm>
 #include <chrono>
@@ -86,6 +87,8 @@ class TestWizardDdsRig : public QObject {
   void oneSessionOnTheBike();
   void emergencyStopDuringStimulation();
   void bikeKilledMidSession();
+  void resumedRunJoinsTheSameBus();
+  void rigSpecKeepsDomainAndProfile();
   void cleanupTestCase();
 
  private:
@@ -168,7 +171,8 @@ void TestWizardDdsRig::bikeFoundEnablesNext() {
   QVERIFY(!w_->sessionsPage()->fastBox()->isEnabled());
   const auto settings = w_->state().settings();
   QVERIFY(settings);
-  QCOMPARE(settings->rig_spec, std::string("device:dds"));
+  // the bus is the run's: stored with its rig (the shipped profile: no profile field)
+  QCOMPARE(settings->rig_spec, "device:dds?domain=" + std::to_string(domain_));
   QCOMPARE(ddsRig().options().domain, domain_);
 }
 
@@ -306,6 +310,56 @@ void TestWizardDdsRig::bikeKilledMidSession() {
     QVERIFY(page.contains("safety"));
   }
   std::printf("whole test: %.1f s\n", static_cast<double>(wall_.elapsed()) / 1e3);
+}
+
+// The project reopened in a new window (whose own domain is the default 0): the run's
+// rig, domain and profile come from its stored rig_spec, and the Rig page shows them.
+void TestWizardDdsRig::resumedRunJoinsTheSameBus() {
+  w_.reset();
+  auto w = openWizard(reducedBudget(dir_.path()));
+  altKey(*w, Qt::Key_C);
+  QTreeWidget* list = w->welcomePage()->riderList();
+  for (int k = 0; k < list->topLevelItemCount(); ++k) {
+    if (list->topLevelItem(k)->text(0) == "Bus Rider") list->setCurrentItem(list->topLevelItem(k));
+  }
+  QTest::qWait(200);  // Alt+C "clicks" the radio button after a short animation
+  altKey(*w, Qt::Key_N);
+  QVERIFY(QTest::qWaitFor([&] { return w->state().settings().has_value(); }, 5000));
+  const RigChoice resumed = w->state().runRigChoice();
+  std::printf("resumed run: rig_spec '%s' -> backend %s, domain %d\n",
+              w->state().settings()->rig_spec.c_str(), resumed.backend.c_str(), resumed.dds_domain);
+  QCOMPARE(resumed.backend, std::string("dds"));
+  QCOMPARE(resumed.dds_domain, domain_);
+  QCOMPARE(resumed.dds_profile, std::string());
+  RigPage* page = w->rigPage();
+  page->initializePage();
+  QCOMPARE(page->ddsDomainBox()->value(), domain_);
+  QCOMPARE(page->choice().dds_domain, domain_);
+  w.reset();
+}
+
+void TestWizardDdsRig::rigSpecKeepsDomainAndProfile() {
+  RigChoice c;
+  c.backend = "dds";
+  c.dds_domain = 17;
+  c.dds_profile = "/etc/fes cycle/lan&v=2%.xml";
+  const std::string spec = rigSpecOf(c);
+  QCOMPARE(spec, std::string("device:dds?domain=17&profile=/etc/fes%20cycle/lan%26v%3D2%25.xml"));
+  const auto parts = parseRigSpec(spec);
+  QVERIFY(parts);
+  QCOMPARE(parts->backend, std::string("dds"));
+  QCOMPARE(parts->dds_domain.value_or(-1), 17);
+  QCOMPARE(parts->dds_profile.value_or(""), c.dds_profile);
+  // an older run's spec: the backend, no bus
+  const auto old = parseRigSpec("device:dds");
+  QVERIFY(old && old->backend == "dds" && !old->dds_domain && !old->dds_profile);
+  // the virtual cyclist's spec is its profile or seed
+  const auto virtual_rider = parseRigSpec("spastic");
+  QVERIFY(virtual_rider && virtual_rider->backend.empty() && virtual_rider->cyclist == "spastic");
+  for (const char* bad : {"device:dds?domain=233", "device:dds?domain=x", "device:dds?port=1",
+                          "device:dds?domain=1&profile=%G1", "device:dds?domain", "device:"}) {
+    QVERIFY2(!parseRigSpec(bad), bad);
+  }
 }
 
 void TestWizardDdsRig::cleanupTestCase() {

@@ -88,9 +88,11 @@ SessionsPage::SessionsPage(WizardState& state, QWidget* parent) : WizardPage(sta
         dial_->setCrankMarker(std::nullopt);
         last_failed_ = !ok || cancelled;
         if (!ok) {
-          status_->setText(tr("Session %1 did not complete: %2. Nothing of it was kept; "
-                              "release the emergency stop if it is engaged, then ride it "
-                              "again.")
+          // a stop the rig cannot clear: the engine kept what was ridden as stopped early
+          status_->setText(tr("Session %1 did not complete: %2. What it rode until the stop "
+                              "is kept in the history as stopped early, not as one of the "
+                              "sessions; release the emergency stop if it is engaged, check "
+                              "the devices, then ride it again.")
                                .arg(ridden)
                                .arg(message));
         } else if (cancelled) {

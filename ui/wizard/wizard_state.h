@@ -27,14 +27,26 @@ struct RigChoice {
   std::string cyclist = "typical";  // profile or seed
   session::StimulationSettings stimulation;
   bool real_time = true;
-  // the devices on the bus ("dds"): where they answer; like the pace, this window's only
-  // (the run's rig_spec says "device:dds", as --headless --devices dds)
+  // the devices on the bus ("dds"): where they answer, stored with the run's rig_spec
+  // ("device:dds?domain=N&profile=PATH"), so a resumed run joins the same bus
   int dds_domain = 0;
   std::string dds_profile;  // a Fast DDS XML file; "" = the shipped loopback profile
   bool operator==(const RigChoice&) const = default;
 };
-// The run's rig_spec of a choice: the cyclist for the virtual rig, else "device:<backend>".
+// The run's rig_spec of a choice: the cyclist for the virtual rig, else "device:<backend>";
+// on the bus with its domain and, unless the shipped one, its profile (percent-encoded):
+// "device:dds?domain=5&profile=/etc/fescycle/lan%3Dv2.xml".
 std::string rigSpecOf(const RigChoice& choice);
+// A rig_spec taken apart: backend "" (a virtual cyclist, `cyclist` set) or the device's;
+// the bus fields only when stored ("device:dds" of an older run has none). Nothing when
+// the spec is malformed (an unknown field, a domain outside 0..232, a bad escape).
+struct RigSpecParts {
+  std::string backend;
+  std::string cyclist;
+  std::optional<int> dds_domain;
+  std::optional<std::string> dds_profile;
+};
+std::optional<RigSpecParts> parseRigSpec(const std::string& spec);
 
 class WizardState : public QObject {
   Q_OBJECT
