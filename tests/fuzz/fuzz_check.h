@@ -12,8 +12,15 @@ namespace fes::fuzz {
   std::abort();
 }
 
-inline void check(bool holds, const char* what, const std::string& detail = {}) {
-  if (!holds) fail(what, detail);
+inline void check(bool holds, const char* what) {
+  if (!holds) fail(what, {});
+}
+
+// `detail` (a callable returning the text) runs only when the invariant fails: building
+// the text for every check would cost more than the parser does.
+template <class Detail>
+void check(bool holds, const char* what, Detail&& detail) {
+  if (!holds) fail(what, detail());
 }
 
 }  // namespace fes::fuzz

@@ -55,13 +55,14 @@ class CheckingDevice final : public fes::devices::StimulatorDevice {
       const session::ChannelPulse& c = command.channels[i];
       check(std::isfinite(c.current_mA) && c.current_mA >= 0.0 &&
                 c.current_mA <= max_current_mA_[i] * (1.0 + kRelEps),
-            "a device's current stays in [0, max]", who_ + ": " + std::to_string(c.current_mA));
+            "a device's current stays in [0, max]",
+            [&] { return std::string(who_ + ": " + std::to_string(c.current_mA)); });
       check(std::isfinite(c.pulse_width_us) && c.pulse_width_us >= 0.0 &&
                 c.pulse_width_us <= max_pulse_width_us_ * (1.0 + kRelEps),
             "a device's pulse width stays in [0, max]",
-            who_ + ": " + std::to_string(c.pulse_width_us));
+            [&] { return std::string(who_ + ": " + std::to_string(c.pulse_width_us)); });
       check(c.current_mA * c.pulse_width_us / 1000.0 <= max_charge_uC_ * (1.0 + kRelEps),
-            "a device's charge per pulse stays under the limit", who_);
+            "a device's charge per pulse stays under the limit", [&] { return std::string(who_); });
       pulses = pulses || (c.current_mA > 0.0 && c.pulse_width_us > 0.0);
     }
     if (pulses) {
@@ -69,7 +70,7 @@ class CheckingDevice final : public fes::devices::StimulatorDevice {
                 command.frequency_Hz >= min_frequency_Hz_ * (1.0 - kRelEps) &&
                 command.frequency_Hz <= max_frequency_Hz_ * (1.0 + kRelEps),
             "a stimulating device's frequency stays in the window",
-            who_ + ": " + std::to_string(command.frequency_Hz));
+            [&] { return std::string(who_ + ": " + std::to_string(command.frequency_Hz)); });
       stimulating_commands.fetch_add(1, std::memory_order_relaxed);
     }
     return true;
@@ -138,7 +139,8 @@ struct Layer {
         sensor(reading) {
     device.fault = fault;
     auto made = fes::devices::SafetyLayer::create(device, sensor, clock, riderLimits());
-    check(made.ok(), "the fuzz target's safety layer is made", made.ok() ? "" : made.error());
+    check(made.ok(), "the fuzz target's safety layer is made",
+          [&] { return std::string(made.ok() ? "" : made.error()); });
     layer = std::move(made).value();
   }
   bool send(const session::StimulationCommand& command) {
@@ -155,7 +157,8 @@ struct Bridge {
   std::unique_ptr<fes::devices::StimBridgeCore> core;
   Bridge() {
     auto made = fes::devices::StimBridgeCore::create(device, fes::devices::StimBridgeConfig{});
-    check(made.ok(), "the fuzz target's stim bridge is made", made.ok() ? "" : made.error());
+    check(made.ok(), "the fuzz target's stim bridge is made",
+          [&] { return std::string(made.ok() ? "" : made.error()); });
     core = std::move(made).value();
   }
 };

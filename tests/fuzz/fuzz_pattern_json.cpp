@@ -20,16 +20,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   const fes::Pattern& pattern = parsed.value();
   const std::string problem = fes::validatePattern(pattern, "fuzz.json");
-  fes::fuzz::check(problem.empty(), "a parsed pattern validates", problem);
+  fes::fuzz::check(problem.empty(), "a parsed pattern validates",
+                   [&] { return std::string(problem); });
   // every 5 degrees and at each window's edges (where the ramps start and end)
   auto checkAt = [&](double crank_deg) {
     const double crank_rad = crank_deg * std::numbers::pi / 180.0;
     for (int g = 0; g < fes::kMuscleGroupCount; ++g) {
       for (const fes::Leg leg : {fes::Leg::right, fes::Leg::left}) {
         const double i = pattern.intensity(leg, static_cast<fes::MuscleGroup>(g), crank_rad);
-        fes::fuzz::check(std::isfinite(i) && i >= 0.0 && i <= 1.0,
-                         "intensity in [0, 1] at every crank angle",
-                         std::to_string(crank_deg) + " deg: " + std::to_string(i));
+        fes::fuzz::check(
+            std::isfinite(i) && i >= 0.0 && i <= 1.0, "intensity in [0, 1] at every crank angle",
+            [&] { return std::string(std::to_string(crank_deg) + " deg: " + std::to_string(i)); });
       }
     }
   };
@@ -46,7 +47,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string json = fes::toJson(pattern);
   const fes::Result<fes::Pattern> again = fes::parsePattern(json, "fuzz-again.json");
   fes::fuzz::check(again.ok(), "toJson of a parsed pattern parses",
-                   again.ok() ? "" : again.error());
-  fes::fuzz::check(again.value() == pattern, "toJson -> parsePattern gives the same pattern", json);
+                   [&] { return std::string(again.ok() ? "" : again.error()); });
+  fes::fuzz::check(again.value() == pattern, "toJson -> parsePattern gives the same pattern",
+                   [&] { return std::string(json); });
   return 0;
 }

@@ -41,19 +41,24 @@ bool sameFrames(const std::vector<sm::ParsedFrame>& a, const std::vector<sm::Par
 void checkFrame(const sm::ParsedFrame& f) {
   using fes::fuzz::check;
   check(!f.bytes.empty() && f.bytes.size() <= 1 + 3 * sm::kChannels, "a frame is 1..25 bytes",
-        describe(f));
-  check((f.bytes[0] & 0x80) != 0, "a frame starts with bit 7 set", describe(f));
+        [&] { return std::string(describe(f)); });
+  check((f.bytes[0] & 0x80) != 0, "a frame starts with bit 7 set",
+        [&] { return std::string(describe(f)); });
   for (std::size_t i = 1; i < f.bytes.size(); ++i) {
-    check((f.bytes[i] & 0x80) == 0, "a frame's later bytes have bit 7 clear", describe(f));
+    check((f.bytes[i] & 0x80) == 0, "a frame's later bytes have bit 7 clear",
+          [&] { return std::string(describe(f)); });
   }
-  check(f.command.has_value() == f.error.empty(), "a frame has a command or an error", describe(f));
+  check(f.command.has_value() == f.error.empty(), "a frame has a command or an error",
+        [&] { return std::string(describe(f)); });
   check(static_cast<int>(f.kind) == ((f.bytes[0] >> 5) & 0x3), "a frame's kind is its ident",
-        describe(f));
+        [&] { return std::string(describe(f)); });
   if (!f.command) return;
-  check(sm::kindOf(*f.command) == f.kind, "a decoded command has the frame's kind", describe(f));
+  check(sm::kindOf(*f.command) == f.kind, "a decoded command has the frame's kind",
+        [&] { return std::string(describe(f)); });
   // the update's don't-care bits are not kept, so compare decoded fields, not bytes
   const auto encoded = sm::encode(*f.command);
-  check(encoded.ok(), "a decoded command encodes", encoded.ok() ? describe(f) : encoded.error());
+  check(encoded.ok(), "a decoded command encodes",
+        [&] { return std::string(encoded.ok() ? describe(f) : encoded.error()); });
   std::optional<sm::Command> back;
   switch (f.kind) {
     case sm::CommandKind::init:
@@ -69,7 +74,8 @@ void checkFrame(const sm::ParsedFrame& f) {
       if (auto r = sm::decodeSinglePulse(encoded.value())) back = r.value();
       break;
   }
-  check(back == f.command, "encode -> decode gives the decoded command back", describe(f));
+  check(back == f.command, "encode -> decode gives the decoded command back",
+        [&] { return std::string(describe(f)); });
 }
 
 }  // namespace
@@ -99,7 +105,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   check(frames.size() > before, "a valid init after the input gives a frame");
   check(frames.back().bytes == kInit && frames.back().command.has_value() &&
             std::holds_alternative<sm::InitFields>(*frames.back().command),
-        "the parser resynchronises on a valid init", describe(frames.back()));
+        "the parser resynchronises on a valid init",
+        [&] { return std::string(describe(frames.back())); });
   check(whole.updateChannelCount() == 3, "a valid init sets the update channel count");
 
   std::size_t accounted = whole.skippedBytes();
@@ -107,8 +114,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     checkFrame(f);
     accounted += f.bytes.size();
   }
-  check(accounted == size + kInit.size(), "every byte is in a frame or skipped",
-        std::to_string(accounted) + " of " + std::to_string(size + kInit.size()));
+  check(accounted == size + kInit.size(), "every byte is in a frame or skipped", [&] {
+    return std::string(std::to_string(accounted) + " of " + std::to_string(size + kInit.size()));
+  });
 
   // the whole-packet decoders on the raw input
   if (auto r = sm::decodeInit(input))

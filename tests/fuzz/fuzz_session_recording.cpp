@@ -48,7 +48,8 @@ void readBack(const fes::store::Store& db) {
       continue;
     }
     const std::string problem = fes::validatePattern(session->recording.pattern, db.path());
-    check(problem.empty(), "a loaded session's pattern validates", problem);
+    check(problem.empty(), "a loaded session's pattern validates",
+          [&] { return std::string(problem); });
     const auto samples = db.sessionSamples(id);
     check(samples.ok() && samples->size() == session->recording.samples.size(),
           "loadSession has the samples sessionSamples returns");

@@ -17,10 +17,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   const fes::Setup& setup = parsed.value();
   const std::string problem = fes::validateSetup(setup, "fuzz.json");
-  fes::fuzz::check(problem.empty(), "a parsed setup validates", problem);
+  fes::fuzz::check(problem.empty(), "a parsed setup validates",
+                   [&] { return std::string(problem); });
   const std::string json = fes::toJson(setup);
   const fes::Result<fes::Setup> again = fes::parseSetup(json, "fuzz-again.json");
-  fes::fuzz::check(again.ok(), "toJson of a parsed setup parses", again.ok() ? "" : again.error());
-  fes::fuzz::check(again.value() == setup, "toJson -> parseSetup gives the same setup", json);
+  fes::fuzz::check(again.ok(), "toJson of a parsed setup parses",
+                   [&] { return std::string(again.ok() ? "" : again.error()); });
+  fes::fuzz::check(again.value() == setup, "toJson -> parseSetup gives the same setup",
+                   [&] { return std::string(json); });
   return 0;
 }
