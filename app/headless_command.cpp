@@ -34,6 +34,7 @@
 #include "project/stages.h"
 #include "project/test_kill_hook.h"
 #include "resource_paths.h"
+#include "safety/real_time_thread.h"
 #include "session/recording_csv.h"
 #include "virtual_rig/virtual_rig.h"
 
@@ -221,12 +222,13 @@ struct TestWaitHook {
 
 // Runs every remaining stage of the run, each with a progress bar; returns the model
 // build time (for the report). Stops after the stage in progress when *cancel is set.
-Result<double> runStages(project::RiderProject& p, store::RowId run, session::SessionRig& rig,
+Result<double> runStages(project::RiderProject& p, store::RowId run, HeadlessRig& rig,
                          const std::atomic<bool>* cancel, devices::SafetyLayer& layer,
                          const session::StimulationSettings& stimulation, RideSoFar* so_far,
                          const std::function<std::string()>& stop_cause) {
   project::TestKillHook kill_hook;
   const TestWaitHook wait_hook;
+  bool said_real_time = false;
   for (;;) {
     if (cancel->load()) return Error{"interrupted"};
     auto next = project::nextStage(p, run);
@@ -264,7 +266,21 @@ Result<double> runStages(project::RiderProject& p, store::RowId run, session::Se
     };
     kill_hook.arm(&context, next.value());
     kill_hook.armCommit(p.store(), next.value());
+    // a stage that rides real devices runs SCHED_FIFO (when permitted): a session loop
+    // waiting for a core would trip the 100-ms lapse rule, a false safety stop
+    std::optional<devices::RealTimeThreadScope> real_time;
+    if (rig.realTime() &&
+        (next->stage == project::StageId::session || next->stage == project::StageId::evaluation)) {
+      real_time.emplace(devices::kSessionLoopPriority);
+      if (!real_time->active() && !said_real_time) {
+        std::cerr << "fescycle: sessions run with " << real_time->description()
+                  << " (SCHED_FIFO needs root or CAP_SYS_NICE): a busy machine can delay "
+                     "the session loop into a false safety stop\n";
+      }
+      said_real_time = true;
+    }
     const auto outcome = project::runNextStage(p, run, rig, context);
+    real_time.reset();
     p.store().setCommitHook(nullptr);  // the hook's kill point was this stage's commit
     if (cancel->load()) {
       bar.finish("interrupted");

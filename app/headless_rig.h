@@ -37,6 +37,8 @@ class HeadlessRig final : public session::SessionRig {
   bool restoreState(const std::string& state) override { return rig_->restoreState(state); }
   devices::SafetyLayer& safety() { return *layer_; }
   const devices::SafetyLayer& safety() const { return *layer_; }
+  // Sessions on it run in real time against devices (the bus), not in simulated time.
+  bool realTime() const { return dds_ != nullptr; }
 
   // How fast a latched stop turned the channels off: from the fault's onset as this side
   // saw it (stale crank data: the last crank sample that arrived fresh, or the session's

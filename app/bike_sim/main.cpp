@@ -8,6 +8,7 @@
 #include "bike_sim.h"
 #include "bike_sim_options.h"
 #include "dds/dds_program.h"
+#include "safety/real_time_thread.h"
 #include "setup/setup.h"
 #include "virtual_cyclist/rider_truth.h"
 
@@ -38,8 +39,11 @@ int main(int argc, char** argv) {
   const std::atomic<bool>& quit = devices::quitOnSignal();
   auto sim = bike_sim::BikeSim::create(options, setup.value(), truth.value());
   if (!sim) return devices::reportStartFailure(kProgram, sim.error(), {"--dds-profile"});
+  // the 200-Hz crank stream is the controller's deadline: it must not wait for a core
+  const devices::RealTimeThreadScope real_time(devices::kSessionLoopPriority);
   std::cerr << kProgram << ": rider '" << truth->name << "' on DDS domain " << options.dds.domain
-            << " (" << options.dds.profile_path << "), pid " << getpid() << "\n";
+            << " (" << options.dds.profile_path << "), pid " << getpid() << ", "
+            << real_time.description() << "\n";
   sim.value()->run(quit);
   return 0;
 }

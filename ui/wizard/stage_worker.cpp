@@ -1,11 +1,22 @@
 #include "wizard/stage_worker.h"
 
 #include <algorithm>
+#include <memory>
+
+#include "safety/real_time_thread.h"
 
 namespace fes::ui {
 namespace {
 
 constexpr auto kSignalInterval = std::chrono::milliseconds(20);
+
+// A ride on real devices runs SCHED_FIFO (when permitted), as --headless does: a session
+// loop waiting for a core would trip the lapse rule (devices/safety/real_time_thread.h).
+// The virtual cyclist can switch to as-fast-as-possible mid-ride, so it never does.
+std::unique_ptr<devices::RealTimeThreadScope> realTimeFor(const WizardRig& rig) {
+  if (rig.isVirtual()) return nullptr;
+  return std::make_unique<devices::RealTimeThreadScope>(devices::kSessionLoopPriority);
+}
 
 }  // namespace
 
@@ -73,7 +84,11 @@ void StageWorker::runTraining(store::RowId run) {
 
 void StageWorker::runSession(store::RowId run, std::shared_ptr<WizardRig> rig) {
   if (!ready(WorkKind::session)) return;
-  finish(WorkKind::session, project::sessionStage(*project_, run, *rig, stageContext(run)));
+  auto ridden = [&] {
+    const auto real_time = realTimeFor(*rig);
+    return project::sessionStage(*project_, run, *rig, stageContext(run));
+  }();
+  finish(WorkKind::session, ridden);
 }
 
 void StageWorker::runFineTune(store::RowId run) {
@@ -83,7 +98,11 @@ void StageWorker::runFineTune(store::RowId run) {
 
 void StageWorker::runEvaluation(store::RowId run, std::shared_ptr<WizardRig> rig) {
   if (!ready(WorkKind::evaluation)) return;
-  finish(WorkKind::evaluation, project::evaluationStage(*project_, run, *rig, stageContext(run)));
+  auto ridden = [&] {
+    const auto real_time = realTimeFor(*rig);
+    return project::evaluationStage(*project_, run, *rig, stageContext(run));
+  }();
+  finish(WorkKind::evaluation, ridden);
 }
 
 void StageWorker::runTestRamp(std::shared_ptr<WizardRig> rig, int channel, double current_mA,
