@@ -100,8 +100,9 @@ Result<RiderProject> RiderProject::open(const std::string& path) {
   if (!fs::is_regular_file(path, ec)) return Error{path + ": no such project file"};
   // an empty file would become a new project: it is refused, never overwritten
   if (fs::file_size(path, ec) == 0 && !ec) {
-    return Error{path + ": is empty (0 bytes), not a FES Cycle project database; the file was "
-                        "not changed"};
+    return Error{path +
+                 ": is empty (0 bytes), not a FES Cycle project database; the file was "
+                 "not changed"};
   }
   auto opened = store::Store::open(path);
   if (!opened) return Error{opened.error()};
