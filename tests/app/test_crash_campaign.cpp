@@ -483,7 +483,7 @@ TEST(CrashCampaign, TwentyKillsAcrossEveryPhaseLoseNothingAndDuplicateNothing) {
   // ---- the campaign ----
   std::printf("crash campaign: %zu kills survived (", kills.size());
   for (const auto& [phase, n] : per_phase) std::printf(" %s %d", phase.c_str(), n);
-  std::printf(" ); total wall time %.1f s (goal 60-90 s)\n", wall_s);
+  std::printf(" ); total wall time %.1f s (goal <= 90 s)\n", wall_s);
   std::fflush(stdout);
   EXPECT_GE(kills.size(), 20u);
   for (const char* phase : {"training", "session", "finetuning", "write", "commit"}) {
