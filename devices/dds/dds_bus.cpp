@@ -13,6 +13,7 @@
 #include <mutex>
 
 #include "dds/bus_types.h"
+#include "safety/real_time_thread.h"
 
 namespace fes::devices {
 namespace dds = eprosima::fastdds::dds;
@@ -52,6 +53,10 @@ Result<std::unique_ptr<DdsBus>> DdsBus::create(const DdsOptions& options) {
   }
   std::unique_ptr<DdsBus> bus(new DdsBus());
   bus->domain_ = options.domain;
+  // Fast DDS starts its receive, event and discovery threads here: inside the scope they
+  // inherit SCHED_FIFO (when permitted), so a busy machine cannot hold back the crank
+  // stream or a command past its deadline (devices/safety/real_time_thread.h)
+  const RealTimeThreadScope bus_threads(kBusThreadPriority);
   bus->participant_ = factory->create_participant_with_profile(
       static_cast<dds::DomainId_t>(options.domain), kParticipantProfile);
   if (bus->participant_ == nullptr) {
@@ -100,11 +105,13 @@ void DdsBus::destroy() {
 }
 
 dds::DataWriter* DdsBus::createWriter(BusTopic topic, dds::DataWriterListener* listener) {
+  const RealTimeThreadScope bus_threads(kBusThreadPriority);  // as in create()
   return publisher_->create_datawriter(topics_[static_cast<int>(topic)], writerQos(topic), listener,
                                        dds::StatusMask::all());
 }
 
 dds::DataReader* DdsBus::createReader(BusTopic topic, dds::DataReaderListener* listener) {
+  const RealTimeThreadScope bus_threads(kBusThreadPriority);  // as in create()
   return subscriber_->create_datareader(topics_[static_cast<int>(topic)], readerQos(topic),
                                         listener, dds::StatusMask::all());
 }

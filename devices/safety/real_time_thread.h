@@ -14,6 +14,9 @@ namespace fes::devices {
 
 // Priorities within SCHED_FIFO (1..99): the watchdog above the loops it watches.
 inline constexpr int kSessionLoopPriority = 40;
+// Fast DDS's own threads (receive, events, discovery), which deliver the crank stream and
+// the commands: created inside a scope at this priority, so they inherit it.
+inline constexpr int kBusThreadPriority = 35;
 inline constexpr int kWatchdogPriority = 45;
 
 // For the scope's lifetime the calling thread runs SCHED_FIFO at `priority`; the old

@@ -7,6 +7,7 @@
 // in /dev/shm. Latencies are measured and printed; asserted only with wide margins (a
 // loaded 2-core CI machine).
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -29,6 +30,7 @@
 #include "dds/dds_crank_sensor.h"
 #include "dds/dds_rig.h"
 #include "dds/dds_stimulator.h"
+#include "safety/real_time_thread.h"
 #include "safety/safety_limits.h"
 
 namespace {
@@ -130,6 +132,23 @@ Clock::time_point stimulateUntil(devices::DdsRig& rig, Stop&& stop, milliseconds
   return Clock::now();
 }
 
+// Threads of process `pid` by scheduling policy: {SCHED_FIFO, all}.
+std::pair<int, int> fifoThreadsOf(int pid) {
+  int fifo = 0, all = 0;
+  for (const auto& task :
+       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    ++all;
+    if (sched_getscheduler(std::stoi(task.path().filename().string())) == SCHED_FIFO) ++fifo;
+  }
+  return {fifo, all};
+}
+
+bool realTimePermitted() {
+  bool permitted = false;
+  std::thread([&] { permitted = devices::RealTimeThreadScope(1).active(); }).join();
+  return permitted;
+}
+
 class DdsBikeSim : public ::testing::Test {
  protected:
   void SetUp() override { shm_before_ = fastDdsShmEntries(); }
@@ -164,6 +183,16 @@ TEST_F(DdsBikeSim, CrankSamplesArriveAtLeast100HzAndTheBikeListensOnLoopbackOnly
   EXPECT_NEAR(reading->crank_angle_deg, 90.0, 2.0);
   EXPECT_NEAR(reading->cadence_rpm, 0.0, 2.0);
   EXPECT_EQ(rig->discovery().peer_role, "bike-sim");
+  // the bus's threads (Fast DDS receive / event / discovery) and the bike's crank loop run
+  // SCHED_FIFO where permitted, so a busy machine does not hold the stream back
+  const auto [mine_fifo, mine_all] = fifoThreadsOf(::getpid());
+  const auto [bike_fifo, bike_all] = fifoThreadsOf(bike.pid());
+  std::printf("[ measured ] SCHED_FIFO threads: controller %d of %d, bike-sim %d of %d\n",
+              mine_fifo, mine_all, bike_fifo, bike_all);
+  if (realTimePermitted()) {
+    EXPECT_GE(mine_fifo, 2) << "the bus's receive and event threads";
+    EXPECT_GE(bike_fifo, 3) << "the bus's threads and the crank loop";
+  }
 
   const std::vector<std::string> addresses = udpAddressesOf(bike.pid());
   std::string all;
