@@ -42,8 +42,9 @@ class Doc {
   // "key" or "trainer.key" / "stimulation.key"
   Doc& set(const std::string& path, const std::string& raw) {
     auto [fields, key] = locate(path);  // fields is a reference
-    const auto found =
-        std::find_if(fields.begin(), fields.end(), [&](const auto& kv) { return kv.first == key; });
+    // an init-capture: clang 14 (the asan preset) cannot capture a structured binding
+    const auto found = std::find_if(fields.begin(), fields.end(),
+                                    [&wanted = key](const auto& kv) { return kv.first == wanted; });
     if (found == fields.end()) {
       fields.emplace_back(key, raw);
     } else {
@@ -53,7 +54,7 @@ class Doc {
   }
   Doc& erase(const std::string& path) {
     auto [fields, key] = locate(path);  // fields is a reference
-    std::erase_if(fields, [&](const auto& kv) { return kv.first == key; });
+    std::erase_if(fields, [&wanted = key](const auto& kv) { return kv.first == wanted; });
     return *this;
   }
   Doc& eraseGroup(const std::string& group) {
