@@ -23,6 +23,7 @@ endif()
 if(FES_ARCH)
   add_compile_options(-march=${FES_ARCH})
 endif()
+include(cmake/fes_pch.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

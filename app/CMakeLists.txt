@@ -7,6 +7,8 @@ target_link_libraries(fescycle PRIVATE fescycle_ui fescycle_dds fescycle_devices
                       Qt6::Widgets Qt6::Svg)
 target_compile_definitions(fescycle PRIVATE FES_VERSION="${PROJECT_VERSION}"
   FES_SOURCE_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+fes_precompile(fescycle ${FES_PCH_ENGINE} <nlohmann/json.hpp> <QCommandLineParser>
+               <QCoreApplication> <QDir> <QString> <QStringList>)
 install(TARGETS fescycle RUNTIME DESTINATION bin)
 add_subdirectory(bike_sim)
 add_subdirectory(stim_bridge)

@@ -7,3 +7,4 @@ target_include_directories(fescycle_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fescycle_engine
   PUBLIC Eigen3::Eigen
   PRIVATE fes_warnings fes_bullet nlohmann_json::nlohmann_json SQLite::SQLite3)
+fes_precompile(fescycle_engine ${FES_PCH_ENGINE})

@@ -51,3 +51,10 @@ add_subdirectory(ui)
 if(FES_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# One precompiled header (cmake/fes_pch.cmake) for every GoogleTest executable here and in
+# app/; those linking Qt have other flags (-fPIC, Qt's macros) and compile without one.
+fes_pch_donor(fes_test_pch ${FES_PCH_GTEST}
+              LINK Eigen3::Eigen nlohmann_json::nlohmann_json GTest::gtest_main fes_warnings)
+fes_reuse_pch(fes_test_pch DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} LINKING GTest::gtest_main)
+fes_reuse_pch(fes_test_pch DIRECTORY app LINKING GTest::gtest_main NOT_LINKING "^Qt6::")

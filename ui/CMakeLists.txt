@@ -9,3 +9,4 @@ set_target_properties(fescycle_ui PROPERTIES AUTOMOC ON)
 target_include_directories(fescycle_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fescycle_ui PUBLIC fescycle_dds fescycle_devices fescycle_engine Qt6::Widgets
                       Qt6::Charts Qt6::Svg PRIVATE fes_warnings)
+fes_precompile(fescycle_ui ${FES_PCH_QT_WIDGETS})
