@@ -4,7 +4,8 @@
 # passes the whole test suite.
 #
 #   bash packaging/setup.sh run     # set up, build, run fescycle (--headless without a display)
-#   bash packaging/setup.sh test    # set up, build with warnings as errors, run every test
+#   bash packaging/setup.sh test    # set up, build with warnings as errors, run every test,
+#                                   # then the sanitizer stage (ASan + UBSan unit tests, fuzzing)
 #   bash packaging/setup.sh deps    # only install the Debian packages
 set -euo pipefail
 
@@ -20,6 +21,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-format xvfb xauth x11-utils fonts-dejavu-core
+  clang libclang-rt-14-dev llvm
 )
 
 install_packages() {
@@ -54,6 +56,66 @@ slowest_tests() {
   awk '/^---/ { exit } NF == 3 { printf "%8.1f  %s\n", $3, $1 }' "$cost" | sort -rn | head -10
 }
 
+# Every fuzz target (tests/fuzz) for FES_FUZZ_SECONDS each, two at a time, on a copy of its
+# committed corpus in the build tree (the repository is not modified); prints the
+# executions per target. A crash, a leak, a sanitizer report or a violated invariant
+# fails: the input is kept in build/asan/fuzz-run/<target>/ and its log printed.
+run_fuzzers() {
+  local seconds="${FES_FUZZ_SECONDS:-60}"
+  local run_dir=build/asan/fuzz-run
+  rm -rf "$run_dir"
+  local targets=()
+  for dir in tests/fuzz/corpus/*/; do targets+=("$(basename "$dir")"); done
+  local status=0
+  for ((i = 0; i < ${#targets[@]}; i += 2)); do
+    local pids=() names=()
+    for name in "${targets[@]:i:2}"; do
+      mkdir -p "$run_dir/$name/corpus"
+      cp tests/fuzz/corpus/"$name"/* "$run_dir/$name/corpus/"
+      ./build/asan/tests/fuzz/fuzz_"$name" -max_total_time="$seconds" -timeout=10 \
+        -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$run_dir/$name/" \
+        "$run_dir/$name/corpus" >"$run_dir/$name/log" 2>&1 &
+      pids+=("$!")
+      names+=("$name")
+    done
+    for j in "${!pids[@]}"; do
+      local name="${names[$j]}" rc=0
+      wait "${pids[$j]}" || rc=$?
+      local runs
+      runs=$(awk '/^stat::number_of_executed_units:/ { print $2 }' "$run_dir/$name/log")
+      printf 'setup: fuzz %-22s %10s executions in %s s, exit %d\n' "$name" "${runs:-?}" \
+        "$seconds" "$rc"
+      if ((rc != 0)); then
+        status=1
+        tail -n 60 "$run_dir/$name/log"
+      fi
+    done
+  done
+  return "$status"
+}
+
+# The sanitizer stage: the asan preset (clang, AddressSanitizer + UBSan, -O1) builds the
+# engine and devices unit tests and the libFuzzer targets only; the unit tests and the
+# corpus replay run under the sanitizers (ctest --preset asan), then every fuzz target runs.
+sanitizer_stage() {
+  local start=$SECONDS
+  echo "setup: sanitizer stage (AddressSanitizer + UBSan, clang)"
+  # called as `sanitizer_stage || ...`, where set -e does not apply: fail explicitly
+  cmake --preset asan >/dev/null || return 1
+  cmake --build --preset asan -j "$(nproc)" || return 1
+  local built=$SECONDS
+  local status=0
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}"
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+  ctest --preset asan || status=1
+  slowest_tests build/asan
+  local tested=$SECONDS
+  run_fuzzers || status=1
+  echo "setup: sanitizer stage $((SECONDS - start)) s (build $((built - start)) s," \
+    "unit tests $((tested - built)) s, fuzzing $((SECONDS - tested)) s)"
+  return "$status"
+}
+
 case "$mode" in
   deps)
     install_packages
@@ -74,6 +136,7 @@ case "$mode" in
     status=0
     ctest --preset ci "$@" || status=$?
     slowest_tests build/ci
+    sanitizer_stage || status=1
     exit "$status"
     ;;
   *)
