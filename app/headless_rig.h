@@ -46,7 +46,8 @@ class HeadlessRig final : public session::SessionRig {
   // stopped the device. Nothing when not latched or the rig cannot say (virtual cyclist).
   struct StopTiming {
     double onset_to_off_ms = 0.0;
-    std::string onset;  // "the last fresh crank sample", ...
+    // what the time is counted from: a literal ("the last crank sample that arrived fresh", ...)
+    const char* onset = "";
   };
   std::optional<StopTiming> stopTiming() const;
   // The crank stream as received (DDS): "crank samples received 2143, late 0, ..."; "" else.

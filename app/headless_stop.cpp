@@ -93,7 +93,8 @@ int reportSafetyStop(const HeadlessRig& rig, const project::RiderProject& projec
   const std::string stage = stageText(next);
   std::string timing;
   if (const auto t = rig.stopTiming()) {
-    timing = "all channels off " + millis(t->onset_to_off_ms) + " ms after " + t->onset;
+    timing =
+        "all channels off " + millis(t->onset_to_off_ms) + " ms after " + std::string(t->onset);
   } else {
     timing = "all channels off";
   }

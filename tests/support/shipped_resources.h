@@ -10,14 +10,16 @@
 
 namespace fes::testing {
 
+// The paths are joined as literals: GCC 12 at -O3 warns falsely (-Warray-bounds) on an
+// inlined std::string concatenation here.
 inline Setup shippedDefaultSetup() {
-  auto setup = loadSetup(std::string(FES_RESOURCES_DIR) + "/setups/default.json");
+  auto setup = loadSetup(FES_RESOURCES_DIR "/setups/default.json");
   if (!setup) throw std::runtime_error(setup.error());
   return std::move(setup).value();
 }
 
 inline Pattern shippedDefaultPattern() {
-  auto pattern = loadPattern(std::string(FES_RESOURCES_DIR) + "/patterns/default.json");
+  auto pattern = loadPattern(FES_RESOURCES_DIR "/patterns/default.json");
   if (!pattern) throw std::runtime_error(pattern.error());
   return std::move(pattern).value();
 }
