@@ -53,7 +53,7 @@ slowest_tests() {
   local cost="$1/Testing/Temporary/CTestCostData.txt"
   [[ -f "$cost" ]] || return 0
   echo "setup: the ten slowest tests (seconds):"
-  awk '/^---/ { exit } NF == 3 { printf "%8.1f  %s\n", $3, $1 }' "$cost" | sort -rn | head -10
+  awk '/^---/ { exit } NF == 3 { printf "%8.1f  %s\n", $3, $1 }' "$cost" | sort -rn | awk 'NR <= 10'
 }
 
 # Every fuzz target (tests/fuzz) for FES_FUZZ_SECONDS each, two at a time, on a copy of its

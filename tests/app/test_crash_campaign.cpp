@@ -330,8 +330,12 @@ TEST(CrashCampaign, TwentyKillsAcrossEveryPhaseLoseNothingAndDuplicateNothing) {
     ASSERT_TRUE(r.waitFor([&](const std::string& log) { return begun(log, phase); }))
         << phase << " never began:\n"
         << r.log();
-    const double wait_ms =
-        std::uniform_real_distribution<double>(lo, hi)(random) * length_ms.at(phase);
+    // The phase lengths come from the reference run, which CI measures while other tests
+    // load the machine; a later run may be ~3x faster and finish the phase (or the whole
+    // run) before a kill aimed by the reference lands. So aim within the first third.
+    constexpr double kFasterLaterRuns = 0.35;
+    const double wait_ms = std::uniform_real_distribution<double>(lo, hi)(random) *
+                           kFasterLaterRuns * length_ms.at(phase);
     const double begin_ms = r.elapsedMs();
     if (!r.sleepWhileRunning(wait_ms)) {
       complete = true;  // it finished first: this run is the one that ended complete
