@@ -130,6 +130,13 @@ int runTrainCommand(const QStringList& arguments) {
   t["test_episodes"] = result.test_episodes;
   t["wall_s"] = result.wall_s;
   t["timings_s"] = {{"simulation", result.simulation_s}, {"updates", result.update_s}};
+  const auto cpuJson = [](const rl::TrainingPhaseCpu& c) {
+    return nlohmann::ordered_json{{"episodes", c.episodes_s},   {"updates", c.updates_s},
+                                  {"tests", c.tests_s},         {"extraction", c.extraction_s},
+                                  {"selection", c.selection_s}, {"total", c.total()}};
+  };
+  // thread CPU seconds per phase, summed over the learners (rl::TrainingPhaseCpu)
+  t["cpu_s"] = cpuJson(result.cpu);
   // every SAC learner and which one's pattern was kept (timings above are summed over them)
   t["kept_learner"] = result.kept_learner;
   t["learners"] = nlohmann::ordered_json::array();
@@ -142,7 +149,8 @@ int runTrainCommand(const QStringList& arguments) {
          {"selected_episode", l.selected_episode},
          {"mean_rpm", l.selected_score.mean_rpm},
          {"rides_cycling", l.selected_score.rides_cycling},
-         {"wall_s", l.wall_s}});
+         {"wall_s", l.wall_s},
+         {"cpu_s", cpuJson(l.cpu)}});
   }
   t["policy_curve"] = curveJson(result.extracted.curve, muscles);
   t["evaluation"] = {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <memory>
 #include <mutex>
@@ -24,6 +25,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// CPU seconds of the calling thread so far
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // Which pattern the rider is better served by: the one that starts from more angles,
 // then the faster one (ties keep the incumbent).
@@ -157,6 +165,12 @@ class LearnerRun {
     }
     const int na = env_.actionDim();
     const auto t_episode = Clock::now();
+    double cpu = threadCpuSeconds();
+    const auto lap = [&cpu](double& phase) {
+      const double now = threadCpuSeconds();
+      phase += now - cpu;
+      cpu = now;
+    };
     env_.reset(randomStartAngle(env_rng_));
     // per leg and muscle, one noise sequence over the episode (colored exploration)
     std::vector<std::vector<double>> noise;
@@ -199,8 +213,10 @@ class LearnerRun {
     }
     const auto t_updates = Clock::now();
     sim_time_ += t_updates - t_episode;
+    lap(result_.cpu.episodes_s);
     for (int u = 0; u < options_.updates_per_episode; ++u) agent_.update(buffer_, agent_rng_);
     update_time_ += Clock::now() - t_updates;
+    lap(result_.cpu.updates_s);
     result_.episode_returns.push_back(episode_return);
     result_.episodes = episode;
 
@@ -208,6 +224,7 @@ class LearnerRun {
       const auto t_test = Clock::now();
       const double test = runTest();
       sim_time_ += Clock::now() - t_test;
+      lap(result_.cpu.tests_s);
       result_.test_returns.push_back(test);
       result_.test_episodes.push_back(episode);
       if (test > best_test_ + options_.plateau_tolerance * std::abs(best_test_)) {
@@ -216,14 +233,23 @@ class LearnerRun {
         ++stale_tests_;
       }
       if (test > best_test_) best_test_ = test;
-      // within the fraction of the best, measured on |best| so that the best test is
-      // always a candidate, also when returns are negative (penalty above cadence)
-      if (test >= best_test_ - (1.0 - options_.candidate_fraction) * std::abs(best_test_)) {
+      // Candidates: from first_candidate_episode on, the tests within the fraction of the
+      // best, measured on |best| so that the best test is always one, also when returns
+      // are negative (penalty above cadence). A run that would end with none (its budget
+      // or plateau before a candidate) takes its last test, so some policy is kept.
+      const bool stopping =
+          stale_tests_ >= options_.plateau_tests && episode >= options_.min_episodes;
+      const bool last = stopping || episode + options_.test_every > options_.max_episodes;
+      const bool within =
+          test >= best_test_ - (1.0 - options_.candidate_fraction) * std::abs(best_test_);
+      if ((episode >= options_.first_candidate_episode && within) ||
+          (last && result_.agent.empty())) {
         const auto t_select = Clock::now();
         selectCandidate(episode);
         sim_time_ += Clock::now() - t_select;
+        cpu = threadCpuSeconds();  // selectCandidate booked its own phases
       }
-      if (stale_tests_ >= options_.plateau_tests && episode >= options_.min_episodes) markDone();
+      if (stopping) markDone();
     }
     if (report_ && options_.progress) {
       options_.progress(episode, options_.max_episodes, episode_return, best_test_,
@@ -298,13 +324,18 @@ class LearnerRun {
 
   // the tested policy's pattern, ridden; kept when it rides better than the kept one
   void selectCandidate(int episode) {
-    ExtractedPattern candidate = extractPattern(model_, env_config_, deterministicPolicy(agent_));
+    const double cpu0 = threadCpuSeconds();
+    ExtractedPattern candidate =
+        extractPattern(model_, env_config_, deterministicPolicy(agent_), options_.extraction);
+    const double cpu1 = threadCpuSeconds();
+    result_.cpu.extraction_s += cpu1 - cpu0;
     PatternScore score;  // an empty or screened-out pattern rides nowhere
     if (!candidate.pattern.muscles.empty()) {
       score =
           scoreCandidate(model_, candidate.pattern, result_.selected_score, options_, ride_threads_)
               .value_or(PatternScore{});
     }
+    result_.cpu.selection_s += threadCpuSeconds() - cpu1;
     if (result_.agent.empty() || ridesBetter(score, result_.selected_score)) {
       result_.agent = agent_.serialize();
       result_.extracted = std::move(candidate);
@@ -441,12 +472,14 @@ TrainingResult trainModelBasedPattern(const CyclingModel& model, const TrainingO
   TrainingResult result = runs[best];
   result.kept_learner = static_cast<int>(best);
   result.simulation_s = result.update_s = 0.0;
+  result.cpu = {};
   for (size_t k = 0; k < runs.size(); ++k) {
     const TrainingResult& r = runs[k];
     const LearnerSpec spec = learnerSpec(options, static_cast<int>(k));
     result.learners.push_back({spec.seed, spec.cadence_scaled, r.episodes, r.selected_episode,
-                               r.selected_score, r.wall_s});
+                               r.selected_score, r.wall_s, r.cpu});
     result.simulation_s += r.simulation_s;
+    result.cpu += r.cpu;
     result.update_s += r.update_s;
     result.cancelled = result.cancelled || r.cancelled;
   }

@@ -27,6 +27,13 @@ enum class CadenceInput { rad_s, scaled, alternate };
 const char* cadenceInputName(CadenceInput input);
 std::optional<CadenceInput> parseCadenceInput(std::string_view name);
 
+// The extraction ride of the trainer's candidates (see TrainingOptions::extraction).
+inline ExtractionOptions trainingExtraction() {
+  ExtractionOptions e;
+  e.record_s = 5.0;
+  return e;
+}
+
 struct TrainingOptions {
   int muscles = 2;
   double beta = 1.0;
@@ -64,7 +71,15 @@ struct TrainingOptions {
   // model (`selection` protocol); the policy whose pattern starts from the most angles,
   // then rides fastest, is kept. What the rider gets is the pattern, not the continuous
   // policy, so that is what is compared.
+  // Tests before `first_candidate_episode` are never candidates: their policies are far
+  // from the plateau (50-110 episodes), and in the measured cases no pattern before
+  // episode 50 was kept, while their extraction and selection rides cost ~10 % of the CPU
+  // (rl/TRAINING.md, "Training time").
   double candidate_fraction = 0.9;
+  int first_candidate_episode = 40;
+  // The candidate's extraction ride: 5 s to settle, then 5 s recorded (ExtractionOptions'
+  // 15 s recorded average the same steady cycle three times over; rl/TRAINING.md).
+  ExtractionOptions extraction = trainingExtraction();
   EvaluationProtocol selection{};
   // Screening before the full selection ride: a candidate is first ridden from
   // `screen_starts` evenly spaced angles of the selection protocol; when the kept
@@ -94,6 +109,22 @@ struct TrainingOptions {
   const std::atomic<bool>* cancel = nullptr;
 };
 
+// Thread CPU seconds of a learner's phases (CLOCK_THREAD_CPUTIME_ID on the thread that ran
+// them; selection rides spread over extra threads when a learner runs alone count only
+// the calling thread's share).
+struct TrainingPhaseCpu {
+  double episodes_s = 0.0, updates_s = 0.0, tests_s = 0.0, extraction_s = 0.0, selection_s = 0.0;
+  double total() const { return episodes_s + updates_s + tests_s + extraction_s + selection_s; }
+  TrainingPhaseCpu& operator+=(const TrainingPhaseCpu& o) {
+    episodes_s += o.episodes_s;
+    updates_s += o.updates_s;
+    tests_s += o.tests_s;
+    extraction_s += o.extraction_s;
+    selection_s += o.selection_s;
+    return *this;
+  }
+};
+
 struct TrainingResult {
   std::vector<double> episode_returns;  // undiscounted, mean of the two legs
   std::vector<double> test_returns;     // mean over the test episodes
@@ -102,6 +133,7 @@ struct TrainingResult {
   int plateau_episode = 0;  // first episode whose test return came within tolerance of the best
   bool cancelled = false;
   double wall_s = 0.0, simulation_s = 0.0, update_s = 0.0;
+  TrainingPhaseCpu cpu;        // summed over the learners, like simulation_s
   ExtractedPattern extracted;  // from the kept policy
   int selected_episode = 0;    // the episode after which the kept policy was tested
   // the kept pattern ridden under options.selection (with the default protocol this is
@@ -116,6 +148,7 @@ struct TrainingResult {
     int episodes = 0, selected_episode = 0;
     PatternScore selected_score;
     double wall_s = 0.0;
+    TrainingPhaseCpu cpu;
   };
   std::vector<Learner> learners;
   int kept_learner = 0;

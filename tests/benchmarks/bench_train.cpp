@@ -14,7 +14,10 @@ void BM_Train(benchmark::State& bench) {
   fes::rl::TrainingResult result;
   for (auto _ : bench) {
     result = fes::rl::trainModelBasedPattern(model, options);
-    benchmark::DoNotOptimize(result.selected_score.mean_rpm);
+    // on a copy: benchmark 1.7's DoNotOptimize(double&) left a stack address in the
+    // result's mean_rpm (the counter read 6.95e-310 instead of the kept pattern's RPM)
+    double rpm = result.selected_score.mean_rpm;
+    benchmark::DoNotOptimize(rpm);
   }
   bench.counters["episodes"] = result.episodes;
   bench.counters["learners"] = static_cast<double>(result.learners.size());

@@ -13,8 +13,8 @@ namespace {
 // (default setup, 2 and 3 muscles, seeds 1 and 2), one test each so that each stays
 // well inside the per-test timeout on two shared cores. The learned pattern starts from
 // all 8 angles and reaches the 90 % of the direct-search baseline's cadence
-// (measured 0.924 and 0.919 with the default two scaled learners on the model without
-// active force when unstimulated; 0.954 and 0.915 with the three learners before; the
+// (measured 0.930 and 0.919 with the default two scaled learners, candidates from episode
+// 40 and the 10-s extraction ride; 0.924 and 0.919 before those; 0.954 and 0.915 with the three learners before; the
 // 20-case tables are in rl/TRAINING.md).
 void expectReducedRobustnessCase(int muscles, uint64_t seed) {
   fes::study::RobustnessOptions o;

@@ -187,6 +187,14 @@ TEST(Trainer, RecordsEpisodesTestsAndStopsOnItsBudgetOrPlateau) {
   EXPECT_EQ(r.test_episodes, (std::vector<int>{5, 10, 15, 20}));
   EXPECT_GT(r.update_s, 0.0);
   EXPECT_GT(r.simulation_s, 0.0);
+  // thread CPU per phase: each phase ran, the updates cost the most (rl/TRAINING.md)
+  for (const double phase :
+       {r.cpu.episodes_s, r.cpu.updates_s, r.cpu.tests_s, r.cpu.extraction_s, r.cpu.selection_s}) {
+    EXPECT_GT(phase, 0.0);
+  }
+  EXPECT_GT(r.cpu.updates_s, r.cpu.episodes_s);
+  ASSERT_EQ(r.learners.size(), 2u);
+  EXPECT_NEAR(r.learners[0].cpu.total() + r.learners[1].cpu.total(), r.cpu.total(), 1e-9);
   for (double v : r.episode_returns) EXPECT_TRUE(std::isfinite(v));
 }
 
@@ -223,6 +231,7 @@ TEST(Trainer, KeepsTheBestTestedPolicyWhenReturnsAreNegative) {
   fes::rl::TrainingOptions o = exactly(15);
   o.beta = 10.0;
   o.learners = 1;
+  o.first_candidate_episode = 0;  // every test may be a candidate
   const auto r = fes::rl::trainModelBasedPattern(model(), o);
   ASSERT_EQ(r.test_returns.size(), 3u);
   std::vector<int> candidates;
@@ -247,6 +256,40 @@ TEST(Trainer, KeepsTheBestTestedPolicyWhenReturnsAreNegative) {
   ASSERT_NE(at, r.test_episodes.end());
   const double recorded = r.test_returns[static_cast<size_t>(at - r.test_episodes.begin())];
   EXPECT_NEAR(testReturn(kept.value(), o), recorded, 1e-6 * std::abs(recorded));
+}
+
+// Tests before first_candidate_episode are not candidates; when the budget ends before
+// it, the last test is (so a short run still keeps a policy). 20 episodes, tests after
+// 5, 10, 15, 20: from episode 10 the kept test is one of 10, 15, 20 within the fraction
+// of the best so far; with the default first episode (40, beyond the budget) it is 20.
+TEST(Trainer, CandidatesStartAtTheirEpisodeOrTheBudgetsLastTest) {
+  fes::rl::TrainingOptions o = exactly(20);
+  o.learners = 1;
+  o.seed = 3;
+  o.updates_per_episode = 10;  // the rule, not the learning, is under test
+  ASSERT_EQ(o.first_candidate_episode, 40);
+  const auto late = fes::rl::trainModelBasedPattern(model(), o);
+  EXPECT_EQ(late.selected_episode, 20);
+  EXPECT_FALSE(late.agent.empty());
+  o.first_candidate_episode = 10;
+  const auto from10 = fes::rl::trainModelBasedPattern(model(), o);
+  ASSERT_EQ(from10.test_returns.size(), 4u);
+  // the same learner up to its selection: identical tests
+  EXPECT_EQ(from10.test_returns, late.test_returns);
+  std::vector<int> candidates;
+  double best = -1e300;
+  for (size_t k = 0; k < from10.test_returns.size(); ++k) {
+    const double t = from10.test_returns[k];
+    best = std::max(best, t);
+    if (from10.test_episodes[k] >= 10 &&
+        t >= best - (1.0 - o.candidate_fraction) * std::abs(best)) {
+      candidates.push_back(from10.test_episodes[k]);
+    }
+  }
+  ASSERT_FALSE(candidates.empty());
+  EXPECT_NE(std::find(candidates.begin(), candidates.end(), from10.selected_episode),
+            candidates.end())
+      << "kept episode " << from10.selected_episode;
 }
 
 TEST(Trainer, CancellationStopsPromptly) {
