@@ -23,6 +23,12 @@
 namespace fes::rl {
 namespace {
 
+// Never later than halfway through the budget, so that a short run (e.g. 10 episodes for
+// a quick look) still chooses among its tests instead of keeping only its last one.
+int firstCandidateEpisode(const TrainingOptions& o) {
+  return std::min(o.first_candidate_episode, o.max_episodes / 2);
+}
+
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
@@ -233,7 +239,7 @@ class LearnerRun {
         ++stale_tests_;
       }
       if (test > best_test_) best_test_ = test;
-      // Candidates: from first_candidate_episode on, the tests within the fraction of the
+      // Candidates: from the first candidate episode on, the tests within the fraction of the
       // best, measured on |best| so that the best test is always one, also when returns
       // are negative (penalty above cadence). A run that would end with none (its budget
       // or plateau before a candidate) takes its last test, so some policy is kept.
@@ -242,7 +248,7 @@ class LearnerRun {
       const bool last = stopping || episode + options_.test_every > options_.max_episodes;
       const bool within =
           test >= best_test_ - (1.0 - options_.candidate_fraction) * std::abs(best_test_);
-      if ((episode >= options_.first_candidate_episode && within) ||
+      if ((episode >= firstCandidateEpisode(options_) && within) ||
           (last && result_.agent.empty())) {
         const auto t_select = Clock::now();
         selectCandidate(episode);

@@ -74,7 +74,8 @@ struct TrainingOptions {
   // Tests before `first_candidate_episode` are never candidates: their policies are far
   // from the plateau (50-110 episodes), and in the measured cases no pattern before
   // episode 50 was kept, while their extraction and selection rides cost ~10 % of the CPU
-  // (rl/TRAINING.md, "Training time").
+  // (rl/TRAINING.md, "Training time"). A budget shorter than twice this starts its
+  // candidates halfway through it instead (max_episodes / 2).
   double candidate_fraction = 0.9;
   int first_candidate_episode = 40;
   // The candidate's extraction ride: 5 s to settle, then 5 s recorded (ExtractionOptions'

@@ -258,38 +258,43 @@ TEST(Trainer, KeepsTheBestTestedPolicyWhenReturnsAreNegative) {
   EXPECT_NEAR(testReturn(kept.value(), o), recorded, 1e-6 * std::abs(recorded));
 }
 
-// Tests before first_candidate_episode are not candidates; when the budget ends before
-// it, the last test is (so a short run still keeps a policy). 20 episodes, tests after
-// 5, 10, 15, 20: from episode 10 the kept test is one of 10, 15, 20 within the fraction
-// of the best so far; with the default first episode (40, beyond the budget) it is 20.
-TEST(Trainer, CandidatesStartAtTheirEpisodeOrTheBudgetsLastTest) {
+// Tests before the first candidate episode are not candidates: first_candidate_episode,
+// or halfway through a shorter budget (so a short run still chooses among its tests).
+// 20 episodes, tests after 5, 10, 15, 20: with the default (40, beyond the budget)
+// candidates start at episode 10, half the budget; with first_candidate_episode 5 every
+// test within the fraction of the best so far may be kept.
+TEST(Trainer, CandidatesStartAtTheirEpisodeOrHalfwayThroughAShortBudget) {
   fes::rl::TrainingOptions o = exactly(20);
   o.learners = 1;
   o.seed = 3;
   o.updates_per_episode = 10;  // the rule, not the learning, is under test
-  ASSERT_EQ(o.first_candidate_episode, 40);
-  const auto late = fes::rl::trainModelBasedPattern(model(), o);
-  EXPECT_EQ(late.selected_episode, 20);
-  EXPECT_FALSE(late.agent.empty());
-  o.first_candidate_episode = 10;
-  const auto from10 = fes::rl::trainModelBasedPattern(model(), o);
-  ASSERT_EQ(from10.test_returns.size(), 4u);
-  // the same learner up to its selection: identical tests
-  EXPECT_EQ(from10.test_returns, late.test_returns);
-  std::vector<int> candidates;
-  double best = -1e300;
-  for (size_t k = 0; k < from10.test_returns.size(); ++k) {
-    const double t = from10.test_returns[k];
-    best = std::max(best, t);
-    if (from10.test_episodes[k] >= 10 &&
-        t >= best - (1.0 - o.candidate_fraction) * std::abs(best)) {
-      candidates.push_back(from10.test_episodes[k]);
+  const auto candidatesFrom = [](const fes::rl::TrainingResult& r, int first, double fraction) {
+    std::vector<int> candidates;
+    double best = -1e300;
+    for (size_t k = 0; k < r.test_returns.size(); ++k) {
+      const double t = r.test_returns[k];
+      best = std::max(best, t);
+      if (r.test_episodes[k] >= first && t >= best - (1.0 - fraction) * std::abs(best)) {
+        candidates.push_back(r.test_episodes[k]);
+      }
     }
-  }
-  ASSERT_FALSE(candidates.empty());
-  EXPECT_NE(std::find(candidates.begin(), candidates.end(), from10.selected_episode),
-            candidates.end())
-      << "kept episode " << from10.selected_episode;
+    return candidates;
+  };
+  ASSERT_EQ(o.first_candidate_episode, 40);
+  const auto halfway = fes::rl::trainModelBasedPattern(model(), o);
+  ASSERT_EQ(halfway.test_returns.size(), 4u);
+  const auto from10 = candidatesFrom(halfway, 10, o.candidate_fraction);
+  ASSERT_FALSE(from10.empty());
+  EXPECT_NE(std::find(from10.begin(), from10.end(), halfway.selected_episode), from10.end())
+      << "kept episode " << halfway.selected_episode;
+  EXPECT_GE(halfway.selected_episode, 10);
+  o.first_candidate_episode = 5;
+  const auto late = fes::rl::trainModelBasedPattern(model(), o);
+  // the same learner up to its selection: identical tests
+  EXPECT_EQ(late.test_returns, halfway.test_returns);
+  const auto from5 = candidatesFrom(late, 5, o.candidate_fraction);
+  EXPECT_NE(std::find(from5.begin(), from5.end(), late.selected_episode), from5.end())
+      << "kept episode " << late.selected_episode;
 }
 
 TEST(Trainer, CancellationStopsPromptly) {
