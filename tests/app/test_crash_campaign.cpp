@@ -54,7 +54,7 @@ constexpr auto kRunTimeout = std::chrono::seconds(180);
 
 const std::vector<std::string> kBudget = {
     "--headless", "--seed",         "1",  "--beta",           "0.1", "--learners",
-    "1",          "--max-episodes", "10", "--finetune-steps", "40",  "--evaluation-seconds",
+    "1",          "--max-episodes", "40", "--finetune-steps", "40",  "--evaluation-seconds",
     "5",          "--no-png"};
 
 double msSince(Clock::time_point t0) {

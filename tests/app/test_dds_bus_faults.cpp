@@ -72,7 +72,7 @@ std::vector<std::string> fescycleArgs(int domain, const fs::path& out) {
           "--learners",
           "1",
           "--max-episodes",
-          "10",
+          "40",
           "--finetune-steps",
           "10",
           "--evaluation-seconds",

@@ -34,7 +34,7 @@ using Clock = std::chrono::steady_clock;
 
 const std::vector<std::string> kBudget = {
     "--headless", "--seed",         "1",  "--beta",           "0.1", "--learners",
-    "1",          "--max-episodes", "10", "--finetune-steps", "10",  "--evaluation-seconds",
+    "1",          "--max-episodes", "40", "--finetune-steps", "10",  "--evaluation-seconds",
     "5",          "--no-png"};
 
 struct Interrupted {

@@ -2,7 +2,7 @@
 // Alt+N for Next) on the reduced budget with the virtual cyclist; then the project holds
 // the same patterns, sessions and evaluations as a project made by calling the engine's
 // stage functions directly with the same settings and seed, and as the built
-// `fescycle --headless --max-episodes 20 --learners 1 --finetune-steps 100
+// `fescycle --headless --max-episodes 40 --learners 1 --finetune-steps 100
 // --evaluation-seconds 10` writes (when the binary is built beside the test). Prints the event-loop
 // latency during training and the time of each part.
 #include <QElapsedTimer>
@@ -167,7 +167,7 @@ void TestWizardFlow::newRiderByKeyboardMatchesTheStages() {
       f.write(QByteArray::fromStdString(toJson(*setup)));
     }
     QProcess headless;
-    headless.start(binary, {"--headless", "--max-episodes", "20", "--learners", "1",
+    headless.start(binary, {"--headless", "--max-episodes", "40", "--learners", "1",
                             "--finetune-steps", "100", "--evaluation-seconds", "10", "--seed", "1",
                             "--setup", setup_path, "--no-png", "--out", out});
     QVERIFY(headless.waitForFinished(120000));

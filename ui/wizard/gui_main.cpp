@@ -44,7 +44,7 @@ int runWizard(const QStringList& arguments, const QString& resources_dir) {
                                     defaultProjectsDir());
   const QCommandLineOption budget(
       "test-budget",
-      "Reduced budget for tests and rehearsals (also FESCYCLE_TEST_BUDGET=1): 20 episodes, "
+      "Reduced budget for tests and rehearsals (also FESCYCLE_TEST_BUDGET=1): 40 episodes, "
       "1 learner, 100 fine-tuning steps, 10-s evaluations, fast sessions.");
   const QCommandLineOption seed("seed", "The method's seed.", "N", "1");
   const QCommandLineOption shots("screenshots",

@@ -20,7 +20,7 @@ pipeline::PipelineOptions wizardPipelineOptions(const WizardConfig& options, int
   o.beta = beta;
   o.seed = options.seed;
   if (options.test_budget) {
-    o.training.max_episodes = 20;
+    o.training.max_episodes = 40;
     o.training.learners = 1;
     o.finetune.gradient_steps = 100;
     // 10 s, not the minimum 5: the mean cadence leaves out the first 5 s (start-up)

@@ -2,12 +2,15 @@
 // How the wizard runs: where the rider projects live, and the reduced test budget.
 //
 // Reduced budget (`fescycle --gui --test-budget`, or the environment variable
-// FESCYCLE_TEST_BUDGET=1): 20 SAC episodes with one learner, 100 CQL gradient steps,
+// FESCYCLE_TEST_BUDGET=1): 40 SAC episodes with one learner, 100 CQL gradient steps,
 // 10-s evaluations and sessions played as fast as the CPU allows. It is the same as
-//   fescycle --headless --max-episodes 20 --learners 1 --finetune-steps 100
+//   fescycle --headless --max-episodes 40 --learners 1 --finetune-steps 100
 //            --evaluation-seconds 10 [--seed N] [--muscles M] [--beta B]
-// so a project the wizard makes on it holds the patterns that command learns. For tests
-// and rehearsals only: twenty episodes do not learn a pattern a rider should ride.
+// so a project the wizard makes on it holds the patterns that command learns. Forty is the
+// first budget whose pattern cycles on the default setup with seed 1 (20 episodes: 0 RPM;
+// 30: stalls from session 2; 40: 39 RPM and all ten sessions cycle), so the pages a test
+// drives show a real ride. For tests and rehearsals only: forty episodes of one learner do
+// not learn the pattern a rider should ride.
 #include <QString>
 #include <QStringList>
 #include <cstdint>
