@@ -5,13 +5,13 @@
 // run again in child mode (FES_WIZARD_CAMPAIGN_CHILD=<projects dir>): the real SetupWizard,
 // its pages, stage worker and rig, driven by keys and buttons as a person would, printing
 // "wizard-child: begun <stage>" when it starts one. Kills come from outside at a random part
-// (fixed seed) of the aimed stage's length in an uninterrupted child of the same seed --
-// training, sessions, fine-tuning, evaluation -- plus one inside a session's commit (the
-// stage worker arms FESCYCLE_TEST_KILL_AT, engine/project/test_kill_hook.h). After each kill
-// the project file is checked (integrity, no session twice or lost) and the next wizard must
-// reopen on the stage the kill interrupted; the final project equals the uninterrupted
-// one's to the bit (sessions, transitions, patterns, agents, evaluations), the fine-tuning
-// computed from exactly the ten stored sessions' transitions.
+// (fixed seed) of the aimed stage -- of its progress for training and fine-tuning, of its
+// length in an uninterrupted child of the same seed for a session and the evaluation --
+// plus one inside a session's commit (the stage worker arms FESCYCLE_TEST_KILL_AT,
+// engine/project/test_kill_hook.h). After each kill the project file is checked (integrity, no
+// session twice or lost) and the next wizard must reopen on the stage the kill interrupted; the
+// final project equals the uninterrupted one's to the bit (sessions, transitions, patterns, agents,
+// evaluations), the fine-tuning computed from exactly the ten stored sessions' transitions.
 #include <signal.h>
 
 #include <QApplication>
@@ -39,6 +39,7 @@
 #include "wizard/finetune_page.h"
 #include "wizard/rig_page.h"
 #include "wizard/sessions_page.h"
+#include "wizard/stage_worker.h"
 #include "wizard/train_page.h"
 #include "wizard/welcome_page.h"
 #include "wizard_test_support.h"
@@ -77,11 +78,21 @@ void say(const std::string& what) {
   std::fflush(stderr);
 }
 
-// Starts the stage the button starts and waits until the project has gone past it.
+// Starts the stage the button starts and waits until the project has gone past it; says
+// the stage's progress in whole percent as the worker reports it (the parent aims its
+// kills by it: a stage's length in time varies with the machine's load, its progress not).
 bool ride(SetupWizard& w, QAbstractButton* start, int timeout_ms = 300000) {
   const project::NextStage stage = w.state().next();
   if (!waitEnabled(start, 20000)) return false;
   say("begun " + stageLabel(stage));
+  int said_percent = -1;
+  const QMetaObject::Connection progress = QObject::connect(
+      w.state().worker(), &StageWorker::progress, [&](double fraction, const QString&) {
+        const int percent = static_cast<int>(fraction * 100.0);
+        if (percent <= said_percent) return;
+        said_percent = percent;
+        say("progress " + stageLabel(stage) + " " + std::to_string(percent) + "%");
+      });
   start->click();
   const bool done = QTest::qWaitFor(
       [&] {
@@ -90,6 +101,7 @@ bool ride(SetupWizard& w, QAbstractButton* start, int timeout_ms = 300000) {
                (now.stage != stage.stage || now.session_ordinal != stage.session_ordinal);
       },
       timeout_ms);
+  QObject::disconnect(progress);
   if (done) say("done " + stageLabel(stage));
   return done;
 }
@@ -184,6 +196,25 @@ class WizardChild {
     while (Clock::now() < give_up) {
       if (log().find(text) != std::string::npos) return true;
       if (!child_->running()) return log().find(text) != std::string::npos;
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    return false;
+  }
+  // polls the log for a progress line of `stage` at `percent` or more; false when the
+  // child ended first or on time-out
+  bool waitForProgress(const std::string& stage, int percent) {
+    const std::string prefix = "wizard-child: progress " + stage + " ";
+    const auto reached = [&] {
+      const std::string text = log();
+      for (auto at = text.find(prefix); at != std::string::npos; at = text.find(prefix, at + 1)) {
+        if (std::atoi(text.c_str() + at + prefix.size()) >= percent) return true;
+      }
+      return false;
+    };
+    const auto give_up = Clock::now() + kChildTimeout;
+    while (Clock::now() < give_up) {
+      if (reached()) return true;
+      if (!child_->running()) return false;
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
     return false;
@@ -309,9 +340,13 @@ void TestWizardCrashCampaign::killedFivePlusTimesTheRiderContinuesAndNothingIsLo
     WizardChild c(projects, log, "");
     QVERIFY2(reopenedRight(c), (expected_next + ":\n" + c.log()).c_str());
     QVERIFY2(c.waitForLine("begun " + stage + "\n"), c.log().c_str());
-    const double wait_ms =
-        std::uniform_real_distribution<double>(lo, hi)(random) * length_ms.at(stage);
-    if (!c.sleepWhileRunning(wait_ms)) {
+    // training and fine-tuning report their progress by episode and gradient step, and
+    // are aimed by it; a session or an evaluation reports only when it ends, so the kill
+    // is aimed by time there (landing in the next session is still a session)
+    const double part = std::uniform_real_distribution<double>(lo, hi)(random);
+    const bool by_progress = stage == "training" || stage == "finetuning";
+    if (!(by_progress ? c.waitForProgress(stage, static_cast<int>(part * 100.0))
+                      : c.sleepWhileRunning(part * length_ms.at(stage)))) {
       complete = true;
       QCOMPARE(c.exitCode().value_or(-1), 0);
       return;
