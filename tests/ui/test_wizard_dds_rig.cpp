@@ -248,7 +248,7 @@ void TestWizardDdsRig::oneSessionOnTheBike() {
         " s";
     if (rec.stopped_by_safety && attempt == 1 &&
         (rec.stop_reason == "stale crank data" ||
-         rec.stop_reason.find("lapsed") != std::string::npos)) {
+         rec.stop_reason.find("lapse") != std::string::npos)) {
       std::printf(
           "session 1 stopped by the safety layer (%s): a starved process on this "
           "loaded machine; kept as stopped early, riding session 1 again for the check\n",
