@@ -38,7 +38,8 @@ std::string sacSettingsJson(const PipelineOptions& o) {
                   {"tau", t.sac.tau},
                   {"batch_size", t.sac.batch_size},
                   {"actor_lr", t.sac.actor_lr},
-                  {"critic_lr", t.sac.critic_lr}};
+                  {"critic_lr", t.sac.critic_lr},
+                  {"actor_interval", t.sac.actor_interval}};
   return j.dump();
 }
 

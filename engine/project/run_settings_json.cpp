@@ -60,6 +60,7 @@ Json runObject(const RunSettings& s) {
   j["sac_batch_size"] = t.sac.batch_size;
   j["sac_initial_alpha"] = t.sac.initial_alpha;
   j["sac_target_entropy"] = number(t.sac.target_entropy);
+  j["sac_actor_interval"] = t.sac.actor_interval;
   j["sessions"] = o.plan.sessions;
   j["session_s"] = o.plan.seconds;
   j["rest_between_sessions_s"] = o.plan.rest_s;
@@ -148,6 +149,9 @@ Result<RunSettings> runSettingsFromJson(const std::string& text, const std::stri
     t.sac.batch_size = get("sac_batch_size").get<int>();
     t.sac.initial_alpha = get("sac_initial_alpha").get<double>();
     t.sac.target_entropy = numberOf(get("sac_target_entropy"));
+    // absent in projects from before the delayed actor: their SAC stepped it every update
+    t.sac.actor_interval =
+        j.contains("sac_actor_interval") ? get("sac_actor_interval").get<int>() : 1;
     o.plan.sessions = get("sessions").get<int>();
     o.plan.seconds = get("session_s").get<double>();
     o.plan.rest_s = get("rest_between_sessions_s").get<double>();
@@ -249,7 +253,8 @@ StageId settingFixedBy(const std::string& field) {
                                                   "sac_alpha_lr",
                                                   "sac_batch_size",
                                                   "sac_initial_alpha",
-                                                  "sac_target_entropy"};
+                                                  "sac_target_entropy",
+                                                  "sac_actor_interval"};
   static const std::set<std::string> kSession = {"rig",
                                                  "max_current_mA",
                                                  "pulse_width_us",

@@ -57,6 +57,7 @@ Scalar mean(const Scalar* values, Eigen::Index count) {
 std::string validateSacConfig(const SacConfig& c) {
   if (c.state_dim < 1 || c.state_dim > kMaxReplayStateDim) return "state_dim outside [1, 8]";
   if (c.action_dim < 1 || c.action_dim > kMaxReplayActionDim) return "action_dim outside [1, 4]";
+  if (c.actor_interval < 1 || c.actor_interval > 100) return "actor_interval outside [1, 100]";
   if (c.hidden < 1 || c.hidden > 4096) return "hidden outside [1, 4096]";
   if (c.batch_size < 1 || c.batch_size > 65536) return "batch_size outside [1, 65536]";
   if (!(c.gamma >= 0.0 && c.gamma <= 1.0)) return "gamma outside [0, 1]";
@@ -240,9 +241,11 @@ UpdateStats BasicSacAgent<Scalar>::updateOnBatch(const BatchType& batch) {
   computeTargets(batch);
   criticGradients(batch);
   applyCriticStep();
-  actorGradients(batch);
-  applyActorStep();
-  updateTemperature();
+  if (updates_ % config_.actor_interval == 0) {
+    actorGradients(batch);
+    applyActorStep();
+    updateTemperature();
+  }
   updateTargets();
   ++updates_;
   return stats_;

@@ -30,7 +30,10 @@ struct SacConfig {
   int state_dim = 5, action_dim = 2, hidden = 64;  // actor and critics: 2 hidden ReLU layers
   double gamma = 0.99, tau = 0.005;                // Polyak: target = (1-tau) target + tau online
   double actor_lr = 3e-4, critic_lr = 3e-4, alpha_lr = 3e-4;
-  int batch_size = 256;                           // also the largest batch updateOnBatch takes
+  int batch_size = 256;  // also the largest batch updateOnBatch takes
+  // The actor and the temperature step on every `actor_interval`-th update only, the
+  // critics on every one (TD3's delayed policy update, Fujimoto et al. 2018): 1 is SAC.
+  int actor_interval = 1;
   double initial_alpha = 0.2;                     // entropy temperature, learned as log alpha
   double target_entropy = NAN;                    // NAN -> -action_dim (standard)
   std::uint64_t seed = 1;                         // initial weights and the policy noise

@@ -34,6 +34,15 @@ inline ExtractionOptions trainingExtraction() {
   return e;
 }
 
+// The trainer's SAC: the actor and the temperature step on every second update (TD3's
+// delayed policy update, Fujimoto et al. 2018), the critics on every one (see
+// TrainingOptions::sac).
+inline SacConfig trainingSac() {
+  SacConfig c;
+  c.actor_interval = 2;
+  return c;
+}
+
 struct TrainingOptions {
   int muscles = 2;
   double beta = 1.0;
@@ -65,7 +74,11 @@ struct TrainingOptions {
   // alternately by learner: even learners scaled, odd ones in rad/s, two learners per
   // seed (learnerSpec). sac.state_scale, when set, overrides it for every learner.
   CadenceInput cadence_input = CadenceInput::scaled;
-  SacConfig sac;  // hyper-parameters; dims and seed are set from the env
+  // hyper-parameters; dims and seed are set from the env. The delayed actor (trainingSac)
+  // saves ~22 % of the update arithmetic (default training 15.4 -> 13.6 s wall), and the
+  // robustness study passes 20 and 19 of 20 cases against 19 and 19 with every update
+  // (rl/TRAINING.md, "Training time").
+  SacConfig sac = trainingSac();
   // Which tested policy becomes the pattern: each test whose return is within
   // `candidate_fraction` of the best so far has its thresholded pattern ridden on the
   // model (`selection` protocol); the policy whose pattern starts from the most angles,

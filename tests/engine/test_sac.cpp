@@ -325,6 +325,42 @@ SacAgent trainBandit(const SacConfig& config, int updates, StateFn next_state, R
   return agent;
 }
 
+TEST(SacUpdate, ADelayedActorStepsOnEveryIntervalthUpdateOnly) {
+  // actor_interval 2: the actor and the temperature step on updates 1, 3, 5 (updates() 0,
+  // 2, 4 before them), the critics and the targets on every one; the first update is
+  // SAC's to the bit
+  SacConfig config;
+  config.seed = 4;
+  config.actor_interval = 2;
+  SacAgent delayed(config);
+  SacConfig every = config;
+  every.actor_interval = 1;
+  SacAgent sac(every);
+  std::mt19937_64 rng(31);
+  Batch batch(config.state_dim, config.action_dim, config.batch_size);
+  fillRandomBatch(batch, config.batch_size, rng);
+  for (int u = 0; u < 5; ++u) {
+    const VectorX<float> actor = delayed.actor().params();
+    const VectorX<float> critic = delayed.critic(1).params();
+    const VectorX<float> target = delayed.targetCritic(0).params();
+    const double log_alpha = delayed.logAlpha();
+    delayed.updateOnBatch(batch);
+    if (u == 0) {
+      sac.updateOnBatch(batch);
+      EXPECT_TRUE(sameAgentBits(delayed, sac)) << "the first update is SAC's";
+    }
+    const bool actor_step = u % 2 == 0;
+    EXPECT_EQ(!sameBits(actor, delayed.actor().params()), actor_step) << "update " << u + 1;
+    EXPECT_EQ(delayed.logAlpha() != log_alpha, actor_step) << "update " << u + 1;
+    EXPECT_FALSE(sameBits(critic, delayed.critic(1).params())) << "update " << u + 1;
+    EXPECT_FALSE(sameBits(target, delayed.targetCritic(0).params())) << "update " << u + 1;
+  }
+  EXPECT_EQ(delayed.updates(), 5);
+  SacConfig bad = config;
+  bad.actor_interval = 0;
+  EXPECT_NE(validateSacConfig(bad).find("actor_interval"), std::string::npos);
+}
+
 TEST(SacLearning, OneDimensionalBanditFindsTheBestAction) {
   // reward -(a - 0.7)^2, constant state, episodes of one step: budget 3000 updates,
   // deterministic action within 0.05 of 0.7, for seeds 1..3
@@ -345,25 +381,31 @@ TEST(SacLearning, OneDimensionalBanditFindsTheBestAction) {
 
 TEST(SacLearning, ContextualBanditFollowsTheOptimalActionMap) {
   // s ~ U[0, 1], reward -(a - a*(s))^2 with a*(s) = 0.2 + 0.6 s: budget 4000 updates;
-  // the deterministic action within 0.06 of a* at s = 0, 0.25, 0.5, 0.75, 1, seeds 1..3
-  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    SacConfig config;
-    config.state_dim = 1;
-    config.action_dim = 1;
-    config.seed = seed;
-    std::mt19937_64 rng(200 + seed);
-    auto uniform = [](float* s, std::mt19937_64& r) { s[0] = static_cast<float>(uniform01(r)); };
-    auto reward = [](const float* s, const float* a) {
-      const float best = 0.2f + 0.6f * s[0];
-      return -(a[0] - best) * (a[0] - best);
-    };
-    const SacAgent agent = trainBandit(config, 4000, uniform, reward, rng);
-    for (const float s : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f}) {
-      float a = 0.0f;
-      agent.act(&s, &a, true, rng);
-      EXPECT_NEAR(a, 0.2f + 0.6f * s, 0.06f) << "seed " << seed << " s " << s;
+  // the deterministic action within 0.06 of a* at s = 0, 0.25, 0.5, 0.75, 1, seeds 1..3,
+  // with the actor stepping on every update (SAC) and on every second one (the trainer's
+  // delayed actor) with the same 4000 actor steps, so 8000 updates (on 4000 updates the
+  // delayed actor of seed 2 is 0.061 off at s = 1)
+  for (const int actor_interval : {1, 2})
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      SacConfig config;
+      config.state_dim = 1;
+      config.action_dim = 1;
+      config.seed = seed;
+      config.actor_interval = actor_interval;
+      std::mt19937_64 rng(200 + seed);
+      auto uniform = [](float* s, std::mt19937_64& r) { s[0] = static_cast<float>(uniform01(r)); };
+      auto reward = [](const float* s, const float* a) {
+        const float best = 0.2f + 0.6f * s[0];
+        return -(a[0] - best) * (a[0] - best);
+      };
+      const SacAgent agent = trainBandit(config, 4000 * actor_interval, uniform, reward, rng);
+      for (const float s : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f}) {
+        float a = 0.0f;
+        agent.act(&s, &a, true, rng);
+        EXPECT_NEAR(a, 0.2f + 0.6f * s, 0.06f)
+            << "actor interval " << actor_interval << " seed " << seed << " s " << s;
+      }
     }
-  }
 }
 
 // A point on a line must reach x* = 0.7 and stay: x' = x + 0.1 (2a - 1), reward

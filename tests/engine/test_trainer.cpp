@@ -143,15 +143,16 @@ TEST(Trainer, DefaultLearnersAreTwoScaledSeeds) {
 // start, the test returns and the kept pattern's score agree to 1e-9 (only Bullet's
 // summation order differs between the legs), and the kept pattern is the same.
 TEST(Trainer, HalfTurnPairsRideOnceAndAgreeWithEveryStart) {
-  fes::rl::TrainingOptions o = exactly(20);
+  // 40 episodes: the first budget of seed 3 whose kept policy stimulates (20 keep none)
+  fes::rl::TrainingOptions o = exactly(40);
   o.learners = 1;
   o.seed = 3;
   const auto paired = fes::rl::trainModelBasedPattern(model(), o);
   o.half_turn_symmetric = false;
   const auto every = fes::rl::trainModelBasedPattern(model(), o);
-  ASSERT_EQ(paired.test_returns.size(), 4u);
-  ASSERT_EQ(every.test_returns.size(), 4u);
-  for (size_t k = 0; k < 4; ++k) {
+  ASSERT_EQ(paired.test_returns.size(), 8u);
+  ASSERT_EQ(every.test_returns.size(), 8u);
+  for (size_t k = 0; k < 8; ++k) {
     EXPECT_NEAR(paired.test_returns[k], every.test_returns[k],
                 1e-9 * std::abs(every.test_returns[k]))
         << k;

@@ -63,8 +63,9 @@ void TestSessionsStopped::pageSaysStoppedAndRidesItAgain() {
     QVERIFY2(created, created ? "" : created.error().c_str());
     project::RiderProject p = std::move(created).value();
     project::RunSettings settings;
-    settings.options.beta = 0.1;  // a pattern that stimulates after only 10 episodes
-    settings.options.training.max_episodes = 10;
+    // a pattern that cycles after 40 episodes of one learner (the wizard's test budget)
+    settings.options.beta = 0.1;
+    settings.options.training.max_episodes = 40;
     settings.options.training.learners = 1;
     settings.options.evaluation_s = 5.0;
     settings.rig_spec = "fatigable";

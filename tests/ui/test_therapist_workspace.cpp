@@ -46,7 +46,7 @@ namespace fs = std::filesystem;
 
 const QStringList kBudget = {"--headless", "--seed",           "1",  "--beta",
                              "0.1",        "--learners",       "1",  "--max-episodes",
-                             "10",         "--finetune-steps", "10", "--evaluation-seconds",
+                             "40",         "--finetune-steps", "10", "--evaluation-seconds",
                              "5",          "--no-png"};
 
 // SQL through a connection of its own: what the database holds, as another program sees
