@@ -13,9 +13,10 @@ namespace {
 // (default setup, 2 and 3 muscles, seeds 1 and 2), one test each so that each stays
 // well inside the per-test timeout on two shared cores. The learned pattern starts from
 // all 8 angles and reaches the 90 % of the direct-search baseline's cadence
-// (measured 0.930 and 0.919 with the default two scaled learners, candidates from episode
-// 40 and the 10-s extraction ride; 0.924 and 0.919 before those; 0.954 and 0.915 with the three learners before; the
-// 20-case tables are in rl/TRAINING.md).
+// (measured 0.936 and 0.928 with the delayed actor; 0.930 and 0.919 with every update an
+// actor step, candidates from episode 40 and the 10-s extraction ride; 0.924 and 0.919
+// before those; 0.954 and 0.915 with the three learners before; the 20-case tables are
+// in rl/TRAINING.md).
 void expectReducedRobustnessCase(int muscles, uint64_t seed) {
   fes::study::RobustnessOptions o;
   o.muscle_settings = {muscles};
