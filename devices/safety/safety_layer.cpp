@@ -39,6 +39,26 @@ const char* toString(SafetyFault fault) {
   return "unknown fault";
 }
 
+session::StopCause stopCauseOf(SafetyFault fault) {
+  switch (fault) {
+    case SafetyFault::none:
+      return session::StopCause::none;
+    case SafetyFault::emergency_stop:
+      return session::StopCause::emergency_stop;
+    case SafetyFault::stale_crank_data:
+      return session::StopCause::stale_crank_data;
+    case SafetyFault::crank_stall:
+      return session::StopCause::crank_stall;
+    case SafetyFault::lost_device:
+      return session::StopCause::lost_device;
+    case SafetyFault::device_fault:
+      return session::StopCause::device_fault;
+    case SafetyFault::controller_lapse:
+      return session::StopCause::controller_lapse;
+  }
+  return session::StopCause::refused;  // a fault this build does not know: still a stop
+}
+
 Result<std::unique_ptr<SafetyLayer>> SafetyLayer::create(StimulatorDevice& device,
                                                          session::CrankSensor& sensor,
                                                          const session::SessionClock& clock,

@@ -36,6 +36,8 @@ enum class SafetyFault {
 };
 // "" for none, else e.g. "stale crank data"
 const char* toString(SafetyFault fault);
+// The engine's cause for the fault (the stimulator port's stopCause()).
+session::StopCause stopCauseOf(SafetyFault fault);
 
 class SafetyLayer final : public session::Stimulator {
  public:
@@ -90,6 +92,8 @@ class SafetyLayer final : public session::Stimulator {
   // Stimulator port: the latch's reason ("" while accepting commands), with the device's
   // or watchdog's text for those faults ("device fault: electrode off").
   std::string stopReason() const override;
+  // Stimulator port: the latch's fault as the engine's cause (none while accepting).
+  session::StopCause stopCause() const override { return stopCauseOf(fault()); }
   // The command last forwarded to the device (all zero after any stop).
   const session::StimulationCommand& lastSent() const { return last_sent_; }
   // Stimulator port: lastSent(), what the device applies now (session thread).

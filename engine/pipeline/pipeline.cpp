@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <string_view>
 
 #include "rl/pattern_extraction.h"
 
@@ -35,7 +34,9 @@ session::Recording ride(session::SessionRig& rig, const Pattern& pattern, const 
   rig.prepareSession(start_deg);
   session::RigPorts ports = rig.ports();
   session::Recording rec = session::runSession(pattern, name, settings, session_options, ports);
-  if (rec.stopped_by_safety && !rig.clearSafetyStop()) {
+  if (!rec.stopped_by_safety) return rec;
+  // an emergency stop or a lost device is never the method's to clear, whatever the rig
+  if (stopDecision(rec.stop_cause) == StopDecision::method_ends || !rig.clearSafetyStop()) {
     *run_ends = name + ": stopped by the safety layer (" + rec.stop_reason +
                 ") and the stop cannot be cleared; the method ends here";
   }
@@ -179,7 +180,9 @@ Result<RiddenSession> ridePlannedSession(session::SessionRig& rig, const Pipelin
   if (stoppedForAFault(s.recording) || !out.run_ends.empty()) {
     // kept as stopped early, never a session: no transitions (why: pipeline.h)
     s.stopped_early = out.run_ends.empty() ? "safety stop" : "devices lost";
-    if (s.recording.stop_reason.rfind("emergency stop", 0) == 0) s.stopped_early = "emergency stop";
+    if (s.recording.stop_cause == session::StopCause::emergency_stop) {
+      s.stopped_early = "emergency stop";
+    }
     out.ride_again = out.run_ends.empty();
     return out;
   }
@@ -191,10 +194,27 @@ Result<RiddenSession> ridePlannedSession(session::SessionRig& rig, const Pipelin
   return out;
 }
 
+StopDecision stopDecision(session::StopCause cause) {
+  using session::StopCause;
+  switch (cause) {
+    case StopCause::none:
+    case StopCause::cancelled:
+    case StopCause::crank_stall:
+      return StopDecision::session;
+    case StopCause::stale_crank_data:
+    case StopCause::controller_lapse:
+    case StopCause::device_fault:
+    case StopCause::refused:
+      return StopDecision::ride_again;
+    case StopCause::emergency_stop:
+    case StopCause::lost_device:
+      return StopDecision::method_ends;
+  }
+  return StopDecision::method_ends;  // an unknown cause: the safe way
+}
+
 bool stoppedForAFault(const session::Recording& recording) {
-  // the safety layer's reason for a stall (devices' toString(SafetyFault::crank_stall))
-  constexpr std::string_view kCrankStall = "crank stall";
-  return recording.stopped_by_safety && recording.stop_reason.rfind(kCrankStall, 0) != 0;
+  return recording.stopped_by_safety && stopDecision(recording.stop_cause) != StopDecision::session;
 }
 
 std::string stoppedSessionText(const SessionResult& stopped) {

@@ -157,14 +157,22 @@ Result<std::vector<session::PlannedSession>> plannedSessions(const PipelineOptio
 struct RiddenSession {
   SessionResult session;
   std::vector<rl::LegTransition> transitions;  // empty when stopped
-  // non-empty: the session was stopped by the safety layer and the rig cannot clear the
-  // stop (a lost device, an emergency stop): why the method ends here. The recording is
-  // what was ridden until the stop.
+  // non-empty: the session was stopped by the safety layer and the stop ends the method (an
+  // emergency stop, a lost device) or the rig cannot clear it: why the method ends here.
+  // The recording is what was ridden until the stop.
   std::string run_ends;
   // the safety layer stopped it for a fault and the rig cleared the stop: ride it again
   bool ride_again = false;
   [[nodiscard]] bool rideAgain() const { return ride_again; }
 };
+// What a ride's end means for the method, by its stop cause (session::Recording::stop_cause,
+// never the text, which is for people and may be reworded).
+enum class StopDecision {
+  session,      // complete, cancelled (the caller checks) or a crank stall: one of the sessions
+  ride_again,   // a fault: kept as stopped early and ridden again when the rig clears the stop
+  method_ends,  // an emergency stop (the user's to release) or a lost device: the method ends
+};
+StopDecision stopDecision(session::StopCause cause);
 // A safety stop of this ride that makes it no session (a fault, not a crank stall).
 bool stoppedForAFault(const session::Recording& recording);
 // "session 3: rotate +10 deg: stopped by the safety layer (stale crank data) at 4.20 s"

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pattern/pattern.h"
+#include "session/stop_cause.h"
 
 namespace fes::session {
 
@@ -27,7 +28,13 @@ struct Recording {
   double sample_period_s = 0.025;  // the stimulator update period
   std::vector<RecordingSample> samples;
   bool stopped_by_safety = false;  // the safety layer ended the session early
-  std::string stop_reason;         // why, when it did
+  std::string stop_reason;         // why, when it did, for people (reports, the store)
+  // the same as a type, for the pipeline's decision at the end of the ride (pipeline.h):
+  // none for a complete session, cancelled for a cancel without a safety stop. Not stored
+  // (engine/store): a reloaded recording is never classified again, the store keeps the
+  // decision itself (SessionRecord::stopped_early and which rows are the run's sessions),
+  // so a recording read back has none here and its stop_reason text.
+  StopCause stop_cause = StopCause::none;
 };
 
 }  // namespace fes::session

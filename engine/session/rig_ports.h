@@ -9,6 +9,7 @@
 #include <string>
 
 #include "pattern/pattern.h"
+#include "session/stop_cause.h"
 
 namespace fes::session {
 
@@ -55,9 +56,12 @@ class Stimulator {
   // The command the device is applying now, after any clamping or ramping by a layer in
   // between (what a recording must store); nothing when the implementation cannot say.
   virtual std::optional<StimulationCommand> lastApplied() const { return std::nullopt; }
-  // Why the stimulator stopped accepting commands (safety latch, lost device); empty
-  // while it accepts them.
+  // Why the stimulator stopped accepting commands (safety latch, lost device), for people;
+  // empty while it accepts them.
   virtual std::string stopReason() const { return {}; }
+  // The same stop as a type, what the method decides on (none while it accepts commands).
+  // Every stimulator must say: a text is no contract.
+  virtual StopCause stopCause() const = 0;
 };
 
 // The session's time base. Hardware: the wall clock, and waiting sleeps. Virtual

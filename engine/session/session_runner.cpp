@@ -26,9 +26,11 @@ Recording runSession(const Pattern& pattern, const std::string& name,
       rig.stimulator->stopAll();
       // a cancellation that came with a safety stop (a signal stops the layer first) is
       // recorded as that stop: what turned the stimulation off
-      const std::string latched = rig.stimulator->stopReason();
-      rec.stopped_by_safety = !latched.empty();
-      rec.stop_reason = latched.empty() ? "cancelled" : latched;
+      const StopCause latched = rig.stimulator->stopCause();
+      rec.stopped_by_safety = latched != StopCause::none;
+      rec.stop_cause = rec.stopped_by_safety ? latched : StopCause::cancelled;
+      rec.stop_reason = rec.stopped_by_safety ? rig.stimulator->stopReason() : "cancelled";
+      if (rec.stop_reason.empty()) rec.stop_reason = "the stimulator stopped";
       break;
     }
     RecordingSample s;
@@ -63,6 +65,8 @@ Recording runSession(const Pattern& pattern, const std::string& name,
     if (!rig.stimulator->send(wanted)) {
       rig.stimulator->stopAll();
       rec.stopped_by_safety = true;
+      rec.stop_cause = rig.stimulator->stopCause();
+      if (rec.stop_cause == StopCause::none) rec.stop_cause = StopCause::refused;
       rec.stop_reason = rig.stimulator->stopReason();
       if (rec.stop_reason.empty()) rec.stop_reason = "the stimulator refused the command";
       // the refused update is kept with nothing applied: what the rig showed at the stop

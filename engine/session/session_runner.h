@@ -32,9 +32,10 @@ struct SessionOptions {
 
 // Rides `pattern` for options.seconds and returns the recording: samples at t = 0,
 // period, ..., seconds (inclusive, so a 10-s session has 401 samples). Stops early, with
-// the stimulator stopped and the reason recorded, when the stimulator refuses a command
-// (safety stop, lost device) or on cancellation. The caller positions the crank and
-// resets the clock before; rest between sessions is the caller's too.
+// the stimulator stopped and the reason recorded (stop_reason and stop_cause, the
+// stimulator's own or refused / cancelled), when the stimulator refuses a command (safety
+// stop, lost device) or on cancellation. The caller positions the crank and resets the
+// clock before; rest between sessions is the caller's too.
 Recording runSession(const Pattern& pattern, const std::string& name,
                      const StimulationSettings& settings, const SessionOptions& options,
                      RigPorts& rig);

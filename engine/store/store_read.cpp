@@ -129,6 +129,7 @@ Result<StoredSession> Store::loadSession(RowId id) const {
   recording.sample_period_s = select.columnDouble(9);
   recording.stopped_by_safety = select.columnInt(13) != 0;
   recording.stop_reason = select.columnText(14);
+  // stop_cause is not stored and stays none: nothing classifies a reloaded ride (recording.h)
 
   Result<StoredPattern> pattern = loadPattern(record.pattern_id);
   if (!pattern) return Error{pattern.error()};

@@ -292,6 +292,7 @@ TEST(SafetyLayer, EmergencyStopIsImmediateAndLatches) {
     ASSERT_FALSE(bench.layer->check());
     ASSERT_EQ(bench.device->sends, sends);
     ASSERT_EQ(bench.layer->stopReason(), "emergency stop");
+    ASSERT_EQ(bench.layer->stopCause(), session::StopCause::emergency_stop);
     bench.layer->reset();
     ASSERT_EQ(bench.layer->fault(), SafetyFault::none);
   }
@@ -354,6 +355,7 @@ TEST(SafetyLayer, StaleOrMissingCrankDataStops) {
     bench.clock.waitUntil(1.1001);  // the watchdog alone, with no send
     EXPECT_FALSE(bench.layer->check());
     EXPECT_EQ(bench.layer->stopReason(), "stale crank data");
+    EXPECT_EQ(bench.layer->stopCause(), session::StopCause::stale_crank_data);
     EXPECT_EQ(bench.device->stop_clock_s, 1.1001);
   }
   for (const auto& bad :
@@ -384,6 +386,7 @@ TEST(SafetyLayer, StallRuleTripsAfterFourSecondsOfStimulatingAStillCrank) {
   std::printf("stall: tripped %.3f s after stimulation of a still crank began\n",
               tripped_at - start);
   EXPECT_EQ(bench.layer->fault(), SafetyFault::crank_stall);
+  EXPECT_EQ(bench.layer->stopCause(), session::StopCause::crank_stall);
   EXPECT_GT(tripped_at - start, 4.0);
   EXPECT_LE(tripped_at - start, 4.0 + kUpdate_s + 1e-9);
   // latched until reset, even once the crank moves again
@@ -404,6 +407,7 @@ TEST(SafetyLayer, LostDeviceStopsAndLatches) {
   bench.advance(kUpdate_s);
   EXPECT_FALSE(bench.layer->send(uniform(20.0)));
   EXPECT_EQ(bench.layer->fault(), SafetyFault::lost_device);
+  EXPECT_EQ(bench.layer->stopCause(), session::StopCause::lost_device);
   EXPECT_TRUE(bench.device->last_event_was_stop);
   bench.device->accept = true;  // the device is back, but the latch holds
   bench.advance(kUpdate_s);
@@ -468,6 +472,7 @@ TEST(SafetyLayer, DeviceFaultStopsAndLatchesWithItsText) {
   EXPECT_EQ(bench.device->sends, sends);  // polled before forwarding
   EXPECT_EQ(bench.layer->fault(), SafetyFault::device_fault);
   EXPECT_EQ(bench.layer->stopReason(), "device fault: electrode off (channel 1)");
+  EXPECT_EQ(bench.layer->stopCause(), session::StopCause::device_fault);
   EXPECT_TRUE(bench.device->last_event_was_stop);
   EXPECT_EQ(bench.device->state().channels, session::StimulationCommand{}.channels);
   // the device's fault clears, the latch holds until reset; check() polls it as well
@@ -475,6 +480,7 @@ TEST(SafetyLayer, DeviceFaultStopsAndLatchesWithItsText) {
   EXPECT_FALSE(bench.layer->send(uniform(40.0)));
   bench.layer->reset();
   EXPECT_EQ(bench.layer->stopReason(), "");
+  EXPECT_EQ(bench.layer->stopCause(), session::StopCause::none);
   bench.advance(kUpdate_s);
   EXPECT_TRUE(bench.layer->check());
   bench.device->fault = "stimulator's own stop button";
@@ -490,7 +496,21 @@ TEST(SafetyLayer, DeviceFaultStopsAndLatchesWithItsText) {
   EXPECT_FALSE(bench.layer->check());
   EXPECT_EQ(bench.layer->fault(), SafetyFault::emergency_stop);
   EXPECT_EQ(bench.layer->stopReason(), "emergency stop: reported by the stimulator");
+  EXPECT_EQ(bench.layer->stopCause(), session::StopCause::emergency_stop);
   EXPECT_TRUE(bench.device->last_event_was_stop);
+}
+
+// The port's typed cause, which the method decides on (pipeline::stopDecision): one per
+// fault, the same kind of stop (the text may change, the cause may not).
+TEST(SafetyLayer, EachFaultIsReportedAsTheEnginesStopCause) {
+  using session::StopCause;
+  EXPECT_EQ(stopCauseOf(SafetyFault::none), StopCause::none);
+  EXPECT_EQ(stopCauseOf(SafetyFault::emergency_stop), StopCause::emergency_stop);
+  EXPECT_EQ(stopCauseOf(SafetyFault::stale_crank_data), StopCause::stale_crank_data);
+  EXPECT_EQ(stopCauseOf(SafetyFault::crank_stall), StopCause::crank_stall);
+  EXPECT_EQ(stopCauseOf(SafetyFault::lost_device), StopCause::lost_device);
+  EXPECT_EQ(stopCauseOf(SafetyFault::device_fault), StopCause::device_fault);
+  EXPECT_EQ(stopCauseOf(SafetyFault::controller_lapse), StopCause::controller_lapse);
 }
 
 TEST(SafetyLimits, FromTheRidersSettings) {

@@ -297,6 +297,7 @@ TEST(SafetyLayerWatchdog, AFrozenSessionLoopIsStoppedAndTheLapseRecorded) {
   EXPECT_TRUE(rec.stopped_by_safety);
   EXPECT_EQ(rec.stop_reason.rfind("controller lapse: controller stopped sending for ", 0), 0u)
       << rec.stop_reason;
+  EXPECT_EQ(rec.stop_cause, session::StopCause::controller_lapse);
   ASSERT_GE(froze_at_s, 0.7);
   // the update it froze in, then the refused next one (nothing applied)
   EXPECT_NEAR(rec.samples.back().time_s, froze_at_s + 0.025, 1e-9);

@@ -144,6 +144,13 @@ TEST(SessionStops, AClearedStopIsKeptApartAndTheSameSessionRiddenAgain) {
   expectTenCompleteSessions(r.value());
   ASSERT_EQ(r->stopped_sessions.size(), 1u);
   expectStoppedThenComplete(r->stopped_sessions[0], r->sessions[2], 3);
+  // ridden now (not read back): the cause the pipeline decided on is the layer's
+  EXPECT_EQ(r->stopped_sessions[0].recording.stop_cause, session::StopCause::stale_crank_data);
+  for (const pipeline::SessionResult& s : r->sessions) {
+    if (s.recording.stopped_by_safety) {
+      EXPECT_EQ(s.recording.stop_cause, session::StopCause::crank_stall) << s.recording.session;
+    }
+  }
   EXPECT_TRUE(reference->stopped_sessions.empty());
   // sessions 1 and 2 rode before the stop: the same to the bit as on the clean rig
   for (std::size_t k = 0; k < 2; ++k) {

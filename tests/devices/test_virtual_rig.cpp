@@ -64,6 +64,7 @@ TEST(VirtualRig, StallEndsOnlyThatSessionButEmergencyStopEndsTheMethod) {
   auto rec = session::runSession(defaultPattern(), "stall", {}, {}, ports);
   EXPECT_TRUE(rec.stopped_by_safety);
   EXPECT_EQ(rec.stop_reason, "crank stall");
+  EXPECT_EQ(rec.stop_cause, session::StopCause::crank_stall);
   EXPECT_LT(rec.samples.back().time_s, 10.0);
   EXPECT_TRUE(rig.clearSafetyStop());
   rig.cyclist().clearFailures();
@@ -86,6 +87,7 @@ TEST(VirtualRig, EmergencyStopDuringTheRestHoldsThroughTheNextSession) {
   const auto rec = session::runSession(defaultPattern(), "after e-stop", {}, {}, ports);
   EXPECT_TRUE(rec.stopped_by_safety);
   EXPECT_EQ(rec.stop_reason, "emergency stop");
+  EXPECT_EQ(rec.stop_cause, session::StopCause::emergency_stop);
   // only the refused first update is recorded, with nothing applied
   ASSERT_EQ(rec.samples.size(), 1u) << "not one command may reach the muscles";
   for (const double i : rec.samples.back().stimulation_right) EXPECT_EQ(i, 0.0);
@@ -106,6 +108,7 @@ TEST(VirtualRig, LostDeviceCannotBeCleared) {
   const auto rec = session::runSession(defaultPattern(), "lost", {}, {}, ports);
   EXPECT_TRUE(rec.stopped_by_safety);
   EXPECT_EQ(rec.stop_reason, "lost device");
+  EXPECT_EQ(rec.stop_cause, session::StopCause::lost_device);
   // the last update applied at 0.975 s, the refused one at 1.0 s with nothing applied
   EXPECT_NEAR(rec.samples.back().time_s, 1.0, 1e-9);
   for (const double i : rec.samples.back().stimulation_right) EXPECT_EQ(i, 0.0);
@@ -170,6 +173,7 @@ TEST(VirtualRig, DeviceFaultIsRecordedAndCannotBeCleared) {
   const auto rec = session::runSession(defaultPattern(), "fault", {}, {}, ports);
   EXPECT_TRUE(rec.stopped_by_safety);
   EXPECT_EQ(rec.stop_reason, "device fault: electrode off (left quadriceps)");
+  EXPECT_EQ(rec.stop_cause, session::StopCause::device_fault);
   // the last update applied at 1.975 s, the refused one at 2.0 s with nothing applied
   EXPECT_NEAR(rec.samples.back().time_s, 2.0, 1e-9);
   for (const double i : rec.samples.back().stimulation_right) EXPECT_EQ(i, 0.0);

@@ -2,6 +2,7 @@
 // delay) around the measured model, so a session must ride exactly like simulatePattern.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -25,7 +26,7 @@ class PerfectRig : public CrankSensor, public Stimulator, public SessionClock, p
   }
   bool send(const StimulationCommand& c) override {
     ++sends;
-    if (refuse_after >= 0 && sends > refuse_after) return false;
+    if (refusing()) return false;
     for (int g = 0; g < kMuscleGroupCount; ++g) {
       excitation_.right[g] = c.channels[g].current_mA / 100.0;
       excitation_.left[g] = c.channels[3 + g].current_mA / 100.0;
@@ -36,7 +37,9 @@ class PerfectRig : public CrankSensor, public Stimulator, public SessionClock, p
     ++stops;
     excitation_ = {};
   }
-  std::string stopReason() const override { return "test refusal"; }
+  // once refusing: refusal_cause with a text of the test's (the runner copies both)
+  std::string stopReason() const override { return refusing() ? "test refusal" : ""; }
+  StopCause stopCause() const override { return refusing() ? refusal_cause : StopCause::none; }
   double now_s() const override { return now_; }
   void waitUntil(double t) override {
     if (t > now_ + 1e-12) fes::step(model_, state_, excitation_, t - now_);
@@ -47,8 +50,10 @@ class PerfectRig : public CrankSensor, public Stimulator, public SessionClock, p
     assist_log.push_back({now_, torque});
   }
   RigPorts ports() { return {this, this, this, this}; }
+  bool refusing() const { return refuse_after >= 0 && sends > refuse_after; }
 
   int sends = 0, stops = 0, refuse_after = -1;
+  StopCause refusal_cause = StopCause::device_fault;
   std::vector<std::pair<double, double>> assist_log;
 
  private:
@@ -106,11 +111,35 @@ TEST(SessionRunner, RefusedCommandStopsTheSessionAndTheStimulator) {
   const Recording rec = runSession(defaultPattern(), "s", {}, {}, ports);
   EXPECT_TRUE(rec.stopped_by_safety);
   EXPECT_EQ(rec.stop_reason, "test refusal");
+  EXPECT_EQ(rec.stop_cause, StopCause::device_fault) << "the stimulator's cause, copied";
   // 100 updates applied, then the refused one, recorded with no stimulation
   ASSERT_EQ(rec.samples.size(), 101u);
   for (const double intensity : rec.samples.back().stimulation_right) EXPECT_EQ(intensity, 0.0);
   for (const double intensity : rec.samples.back().stimulation_left) EXPECT_EQ(intensity, 0.0);
   EXPECT_GE(rig.stops, 1);
+
+  // a stimulator that refuses without a cause is still a stop, of its own kind
+  PerfectRig silent(defaultModel(), 0.0);
+  silent.refuse_after = 40;
+  silent.refusal_cause = StopCause::none;
+  RigPorts silent_ports = silent.ports();
+  const Recording unexplained = runSession(defaultPattern(), "s", {}, {}, silent_ports);
+  EXPECT_TRUE(unexplained.stopped_by_safety);
+  EXPECT_EQ(unexplained.stop_cause, StopCause::refused);
+  EXPECT_EQ(unexplained.samples.size(), 41u);
+}
+
+TEST(SessionRunner, ACancelWithoutASafetyStopIsRecordedAsCancelled) {
+  PerfectRig rig(defaultModel(), 0.0);
+  RigPorts ports = rig.ports();
+  const std::atomic<bool> cancel{true};
+  SessionOptions o;
+  o.cancel = &cancel;
+  const Recording rec = runSession(defaultPattern(), "s", {}, o, ports);
+  EXPECT_FALSE(rec.stopped_by_safety);
+  EXPECT_EQ(rec.stop_cause, StopCause::cancelled);
+  EXPECT_EQ(rec.stop_reason, "cancelled");
+  EXPECT_TRUE(rec.samples.empty()) << "cancelled before the first update";
 }
 
 TEST(SessionRunner, AssistedStartPushesThenReleasesAndMarksSamples) {

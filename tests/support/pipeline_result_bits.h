@@ -25,6 +25,7 @@ inline void expectSameRecording(const session::Recording& a, const session::Reco
   EXPECT_TRUE(sameBits(a.sample_period_s, b.sample_period_s));
   EXPECT_EQ(a.stopped_by_safety, b.stopped_by_safety);
   EXPECT_EQ(a.stop_reason, b.stop_reason);
+  // not stop_cause: it is not stored, a reloaded recording has none (session/recording.h)
   ASSERT_EQ(a.samples.size(), b.samples.size()) << a.session;
   for (std::size_t i = 0; i < a.samples.size(); ++i) {
     const auto& x = a.samples[i];
