@@ -344,7 +344,7 @@ Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOp
         out.cancelled = true;
         return out;
       }
-      if (!ridden->rideAgain()) {
+      if (!ridden->ride_again) {
         complete = std::move(ridden).value();
         break;
       }

@@ -163,7 +163,6 @@ struct RiddenSession {
   std::string run_ends;
   // the safety layer stopped it for a fault and the rig cleared the stop: ride it again
   bool ride_again = false;
-  [[nodiscard]] bool rideAgain() const { return ride_again; }
 };
 // What a ride's end means for the method, by its stop cause (session::Recording::stop_cause,
 // never the text, which is for people and may be reworded).

@@ -160,7 +160,7 @@ Result<StageOutcome> sessionStage(RiderProject& project, store::RowId run, sessi
     if (!kept) return Error{ridden->run_ends + "; keeping what it rode failed: " + kept.error()};
     return Error{ridden->run_ends};
   }
-  if (ridden->rideAgain()) {
+  if (ridden->ride_again) {
     // stopped by the safety layer, the stop cleared: kept as stopped early (schema 5), not
     // one of the sessions; the next call rides session k again (pipeline.h, RiddenSession)
     const store::RigSnapshot snapshot{rig.describe(), rig.saveState()};
