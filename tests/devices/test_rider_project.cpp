@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/pipeline_result_bits.h"
+#include "../support/reduced_method.h"
 #include "../support/shipped_resources.h"
 #include "pipeline/report.h"
 #include "project/run_settings_json.h"
@@ -31,18 +32,9 @@ namespace fs = std::filesystem;
 using project::NextStage;
 using project::StageId;
 
+// 4 sessions, and the shipped pattern evaluated as EMG-based too
 pipeline::PipelineOptions reducedOptions() {
-  pipeline::PipelineOptions o;
-  o.seed = 1;
-  o.beta = 0.1;  // a pattern that stimulates after only 10 episodes
-  o.training.max_episodes = 10;
-  o.training.learners = 1;
-  o.plan.sessions = 4;
-  o.finetune.gradient_steps = 10;
-  o.evaluation_s = 5.0;
-  o.emg_pattern = fes::testing::shippedDefaultPattern();
-  o.emg_pattern->name = "EMG-based";
-  return o;
+  return fes::testing::reducedPipelineOptions({.sessions = 4, .emg_pattern = true});
 }
 
 project::RunSettings reducedSettings() {

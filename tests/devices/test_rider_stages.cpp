@@ -6,25 +6,16 @@
 
 #include <optional>
 
+#include "../support/reduced_method.h"
 #include "../support/shipped_resources.h"
 #include "pipeline/pipeline.h"
-#include "rl/sac.h"
 #include "virtual_rig/virtual_rig.h"
 
 namespace {
 
 using namespace fes;
 
-rl::TrainingResult untrainedAgentWithShippedPattern() {
-  rl::SacConfig config;
-  config.state_dim = 5;
-  config.action_dim = 2;
-  config.seed = 7;
-  rl::TrainingResult training;
-  training.agent = rl::SacAgent(config).serialize();
-  training.extracted.pattern = fes::testing::shippedDefaultPattern();
-  return training;
-}
+using fes::testing::untrainedAgentWithShippedPattern;
 
 pipeline::PipelineOptions reducedOptions() {
   pipeline::PipelineOptions options;

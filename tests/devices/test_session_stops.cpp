@@ -13,10 +13,10 @@
 #include <set>
 
 #include "../support/pipeline_result_bits.h"
+#include "../support/reduced_method.h"
 #include "../support/shipped_resources.h"
 #include "pipeline/pipeline.h"
 #include "project/stages.h"
-#include "rl/sac.h"
 #include "virtual_rig/virtual_rig.h"
 
 namespace {
@@ -57,27 +57,8 @@ class StoppingRig final : public session::SessionRig {
   int rides_ = 0;
 };
 
-rl::TrainingResult untrainedAgentWithShippedPattern() {
-  rl::SacConfig config;
-  config.state_dim = 5;
-  config.action_dim = 2;
-  config.seed = 7;
-  rl::TrainingResult training;
-  training.agent = rl::SacAgent(config).serialize();
-  training.extracted.pattern = fes::testing::shippedDefaultPattern();
-  return training;
-}
-
-pipeline::PipelineOptions reducedOptions() {
-  pipeline::PipelineOptions options;
-  options.seed = 1;
-  options.beta = 0.1;  // a pattern that stimulates after only 10 episodes
-  options.training.max_episodes = 10;
-  options.training.learners = 1;
-  options.finetune.gradient_steps = 10;
-  options.evaluation_s = 5.0;
-  return options;
-}
+using fes::testing::reducedPipelineOptions;
+using fes::testing::untrainedAgentWithShippedPattern;
 
 // The ride of the stopped session and the complete one of the same plan entry.
 void expectStoppedThenComplete(const pipeline::SessionResult& stopped,
@@ -135,10 +116,10 @@ void expectTenCompleteSessions(const pipeline::PipelineResult& r) {
 TEST(SessionStops, AClearedStopIsKeptApartAndTheSameSessionRiddenAgain) {
   const rl::TrainingResult training = untrainedAgentWithShippedPattern();
   StoppingRig clean({});
-  const auto reference = pipeline::runRiderStages(clean, reducedOptions(), training);
+  const auto reference = pipeline::runRiderStages(clean, reducedPipelineOptions(), training);
   ASSERT_TRUE(reference) << reference.error();
   StoppingRig rig({3});  // session 3's first ride
-  const auto r = pipeline::runRiderStages(rig, reducedOptions(), training);
+  const auto r = pipeline::runRiderStages(rig, reducedPipelineOptions(), training);
   ASSERT_TRUE(r) << r.error();
   EXPECT_EQ(rig.rides(), 10 + 1 + 2) << "ten sessions, one re-ride, two evaluations";
   expectTenCompleteSessions(r.value());
@@ -167,7 +148,7 @@ TEST(SessionStops, ASessionStoppedTooOftenInARowEndsTheMethod) {
   const rl::TrainingResult training = untrainedAgentWithShippedPattern();
   {
     StoppingRig rig({3, 4, 5});  // session 3 three times
-    const auto r = pipeline::runRiderStages(rig, reducedOptions(), training);
+    const auto r = pipeline::runRiderStages(rig, reducedPipelineOptions(), training);
     ASSERT_FALSE(r);
     EXPECT_EQ(rig.rides(), 5) << "no fourth ride of session 3, no later session";
     EXPECT_NE(r.error().find("session 3: "), std::string::npos) << r.error();
@@ -176,7 +157,7 @@ TEST(SessionStops, ASessionStoppedTooOftenInARowEndsTheMethod) {
   }
   {
     StoppingRig rig({3, 4, 5});  // one stop under the bound rides on
-    pipeline::PipelineOptions options = reducedOptions();
+    pipeline::PipelineOptions options = reducedPipelineOptions();
     options.max_session_stops = 4;
     const auto r = pipeline::runRiderStages(rig, options, training);
     ASSERT_TRUE(r) << r.error();
@@ -187,7 +168,7 @@ TEST(SessionStops, ASessionStoppedTooOftenInARowEndsTheMethod) {
     }
   }
   {
-    pipeline::PipelineOptions options = reducedOptions();
+    pipeline::PipelineOptions options = reducedPipelineOptions();
     options.max_session_stops = 0;
     StoppingRig rig({});
     const auto r = pipeline::runRiderStages(rig, options, training);
@@ -207,7 +188,7 @@ std::string projectPath(const std::string& name) {
 }
 
 TEST(SessionStops, TheProjectKeepsTheStoppedRideAndRidesTheSessionAgain) {
-  const pipeline::PipelineOptions options = reducedOptions();
+  const pipeline::PipelineOptions options = reducedPipelineOptions();
   // the reference: the whole method in one call, on a rig that stops rides 2 and 6
   // (session 2 once; session 5's first ride, after session 2's re-ride)
   const std::set<int> stopped = {2, 6};
