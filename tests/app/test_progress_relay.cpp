@@ -187,4 +187,58 @@ TEST(ProgressRelay, ARealTimePosterIsDeliveredOnANormalThreadAndFlushWaitsForIt)
   EXPECT_EQ(fifo_deliveries, 0) << "a delivery ran SCHED_FIFO";
 }
 
+// A relay with a min_interval (the wizard's: 20 ms) bounds how often a poster as fast as
+// the CPU is delivered, whatever the delivery costs: at most one delivery per interval,
+// always the newest, and flush() delivers the one pending at once instead of waiting out
+// the interval. The same poster on an unpaced relay, for comparison.
+TEST(ProgressRelay, APacedRelayDeliversAtMostOncePerIntervalAndFlushesTheNewest) {
+  struct Post {
+    long k = -1;
+  };
+  constexpr auto kInterval = std::chrono::milliseconds(20);
+  constexpr auto kPosting = std::chrono::milliseconds(200);
+  struct Delivery {
+    long k;
+    Clock::time_point at;
+  };
+  const auto ride = [&](Clock::duration interval, std::vector<Delivery>* deliveries,
+                        long* last_posted, double* flush_ms) {
+    std::mutex m;
+    fes::devices::ProgressRelay<Post> relay(
+        [&](const Post& p) {
+          const std::lock_guard lock(m);
+          deliveries->push_back({p.k, Clock::now()});
+        },
+        interval);
+    long k = 0;
+    for (const auto end = Clock::now() + kPosting; Clock::now() < end;) relay.post({k++});
+    while (!relay.post({k})) std::this_thread::yield();  // the last word, taken
+    *last_posted = k;
+    const auto t0 = Clock::now();
+    relay.flush();
+    *flush_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    const std::lock_guard lock(m);
+    return relay.posted();
+  };
+  std::vector<Delivery> paced, unpaced;
+  long last = 0, unpaced_last = 0;
+  double flush_ms = 0.0, unpaced_flush_ms = 0.0;
+  const long posted = ride(kInterval, &paced, &last, &flush_ms);
+  const long unpaced_posted = ride({}, &unpaced, &unpaced_last, &unpaced_flush_ms);
+  std::printf(
+      "[ measured ] %ld posts in 200 ms: %zu deliveries paced at 20 ms (flush %.2f ms), "
+      "%zu of %ld unpaced\n",
+      posted, paced.size(), flush_ms, unpaced.size(), unpaced_posted);
+  ASSERT_GE(paced.size(), 2u);
+  EXPECT_EQ(paced.back().k, last) << "flush() returned before the newest was delivered";
+  EXPECT_EQ(unpaced.back().k, unpaced_last);
+  // every delivery but the flushed last one waited out the interval after the one before
+  for (std::size_t i = 1; i + 1 < paced.size(); ++i) {
+    EXPECT_GE(paced[i].at - paced[i - 1].at, kInterval) << i;
+    EXPECT_GT(paced[i].k, paced[i - 1].k) << "the newest, never an older one";
+  }
+  const auto span = paced.back().at - paced.front().at;
+  EXPECT_LE(static_cast<long>(paced.size()), span / kInterval + 2);
+}
+
 }  // namespace

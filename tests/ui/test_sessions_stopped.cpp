@@ -4,9 +4,12 @@
 // done while the stopped ride stays apart. Real widgets, offscreen; the page is saved as a
 // PNG (FES_SCREENSHOT_DIR, else the temporary folder) for a person to look at.
 #include <QDir>
+#include <QElapsedTimer>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <algorithm>
+#include <vector>
 
 #include "../support/shipped_resources.h"
 #include "project/stages.h"
@@ -109,14 +112,29 @@ void TestSessionsStopped::pageSaysStoppedAndRidesItAgain() {
 
   // ride it again, fast: session 2 done, the stopped ride kept apart, session 3 next
   page.fastBox()->setChecked(true);
+  test::WorkerSignals signals_sent(state.worker());
+  QElapsedTimer wall;
+  wall.start();
   page.startButton()->click();
   QVERIFY(QTest::qWaitFor([&] { return !state.busy(); }, 60000));
+  const qint64 wall_ms = wall.elapsed();
   QCOMPARE(state.next(), (project::NextStage{project::StageId::session, 3}));
   const auto r = state.result();
   QCOMPARE(r.sessions.size(), size_t{2});
   QCOMPARE(r.stopped_sessions.size(), size_t{1});
   QCOMPARE(r.stopped_sessions[0].plan.ordinal, 2);
   QVERIFY(!r.sessions[1].recording.stopped_by_safety);
+  // the page was sent the ride as it went, newest first, paced to one signal per 20 ms
+  // (stage_worker.cpp), and its last sample came before the end (the relay's flush)
+  const std::vector<double> times = signals_sent.rideTimes();
+  const auto& samples = r.sessions[1].recording.samples;
+  std::printf("ride signals: %zu of %zu samples in %lld ms of wall time\n", times.size(),
+              samples.size(), static_cast<long long>(wall_ms));
+  QVERIFY(!times.empty());
+  QVERIFY(std::is_sorted(times.begin(), times.end()));
+  QCOMPARE(times.back(), samples.back().time_s);
+  QVERIFY2(static_cast<qint64>(times.size()) <= wall_ms / 20 + 2,
+           qPrintable(QString("%1 signals in %2 ms").arg(times.size()).arg(wall_ms)));
   QCOMPARE(page.table()->item(1, 3)->text(), QString("done"));
   QCOMPARE(page.table()->item(2, 3)->text(), QString("next"));
   QVERIFY2(page.startButton()->text().contains("Start session 3"),

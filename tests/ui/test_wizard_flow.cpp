@@ -114,10 +114,16 @@ void TestWizardFlow::newRiderByKeyboardMatchesTheStages() {
   }
   std::printf("ten sessions (fast): %.1f s\n", static_cast<double>(part.elapsed()) / 1e3);
   QVERIFY(next(*w, kFineTunePage));
-  // 7. Fine-tune: Alt+S starts it
+  // 7. Fine-tune: Alt+S starts it; its page is sent the progress, paced, the last word at 100 %
+  WorkerSignals finetune_signals(w->state().worker());
   altKey(*w, Qt::Key_S);
   QVERIFY(QTest::qWaitFor([&] { return w->state().busy(); }, 2000) || !w->state().busy());
   QVERIFY(waitIdle(*w));
+  const auto progress = finetune_signals.progress();
+  std::printf("fine-tuning progress signals: %zu\n", progress.size());
+  QVERIFY(!progress.empty());
+  QCOMPARE(progress.back().first, 1.0);
+  QCOMPARE(progress.back().second, QString("fine-tuned pattern extracted"));
   QVERIFY(next(*w, kComparePage));
   // 8. Compare: Alt+R rides both patterns
   altKey(*w, Qt::Key_R);

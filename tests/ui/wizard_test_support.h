@@ -11,9 +11,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <mutex>
+#include <utility>
 #include <vector>
 
 #include "wizard/setup_wizard.h"
+#include "wizard/stage_worker.h"
 #include "wizard/train_page.h"
 #include "wizard/welcome_page.h"
 #include "wizard/wizard_config.h"
@@ -122,6 +125,48 @@ class LatencyProbe {
   QElapsedTimer clock_;
   qint64 last_ = -1;
   std::vector<double> lateness_ms_;
+};
+
+// What the worker sends the pages, as it is emitted (direct connections, on the relays'
+// thread): the time of every ride signal and every progress signal.
+class WorkerSignals {
+ public:
+  explicit WorkerSignals(StageWorker* worker) {
+    ride_connection_ = QObject::connect(
+        worker, &StageWorker::ride, worker,
+        [this](double time_s, double, double) {
+          const std::lock_guard lock(mutex_);
+          ride_times_.push_back(time_s);
+        },
+        Qt::DirectConnection);
+    progress_connection_ = QObject::connect(
+        worker, &StageWorker::progress, worker,
+        [this](double fraction, const QString& message) {
+          const std::lock_guard lock(mutex_);
+          progress_.emplace_back(fraction, message);
+        },
+        Qt::DirectConnection);
+  }
+  ~WorkerSignals() {
+    QObject::disconnect(ride_connection_);
+    QObject::disconnect(progress_connection_);
+  }
+  WorkerSignals(const WorkerSignals&) = delete;
+  WorkerSignals& operator=(const WorkerSignals&) = delete;
+  std::vector<double> rideTimes() {
+    const std::lock_guard lock(mutex_);
+    return ride_times_;
+  }
+  std::vector<std::pair<double, QString>> progress() {
+    const std::lock_guard lock(mutex_);
+    return progress_;
+  }
+
+ private:
+  QMetaObject::Connection ride_connection_, progress_connection_;
+  std::mutex mutex_;
+  std::vector<double> ride_times_;
+  std::vector<std::pair<double, QString>> progress_;
 };
 
 }  // namespace fes::ui::test

@@ -1,6 +1,7 @@
 #include "wizard/stage_worker.h"
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
 
 #include "safety/real_time_thread.h"
@@ -8,6 +9,9 @@
 namespace fes::ui {
 namespace {
 
+// at most one progress() and one ride() signal per 20 ms: a fast rehearsal (the virtual
+// cyclist as fast as the CPU allows, fine-tuning's steps) cannot flood the GUI's queue;
+// the relays pace them and deliver the newest (progress_relay.h), flushed before finished()
 constexpr auto kSignalInterval = std::chrono::milliseconds(20);
 
 // A ride on real devices runs SCHED_FIFO (when permitted), as --headless does: a session
@@ -22,11 +26,14 @@ std::unique_ptr<devices::RealTimeThreadScope> realTimeFor(const WizardRig& rig) 
 
 StageWorker::StageWorker(QObject* parent)
     : QObject(parent),
-      progress_relay_([this](const devices::ProgressUpdate& u) {
-        emit progress(u.fraction, QString::fromStdString(u.detail));
-      }),
+      progress_relay_(
+          [this](const devices::ProgressUpdate& u) {
+            emit progress(u.fraction, QString::fromStdString(u.detail));
+          },
+          kSignalInterval),
       ride_relay_(
-          [this](const RideSample& r) { emit ride(r.time_s, r.cadence_rpm, r.crank_angle_deg); }) {}
+          [this](const RideSample& r) { emit ride(r.time_s, r.cadence_rpm, r.crank_angle_deg); },
+          kSignalInterval) {}
 
 void StageWorker::openProject(const QString& path) {
   project_.reset();
@@ -40,21 +47,13 @@ project::StageContext StageWorker::context() {
   project::StageContext c;
   c.cancel = &cancel_;
   c.progress = [this](double fraction, const std::string& message) {
-    const auto now = std::chrono::steady_clock::now();
-    if (fraction < 1.0 && now - last_progress_ < kSignalInterval) return;
-    last_progress_ = now;
     progress_relay_.postInPlace([&](devices::ProgressUpdate& u) {
       u.fraction = fraction;
       u.detail.assign(message);
     });
   };
   c.episode = [this](int e, int n, double ret, double best) { emit episode(e, n, ret, best); };
-  c.ride = [this](double t, double rpm, double angle) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_ride_ < kSignalInterval) return;
-    last_ride_ = now;
-    ride_relay_.post({t, rpm, angle});
-  };
+  c.ride = [this](double t, double rpm, double angle) { ride_relay_.post({t, rpm, angle}); };
   return c;
 }
 

@@ -6,13 +6,13 @@
 // this thread SCHED_FIFO, and a queued signal allocates and takes the GUI's event-queue lock:
 // so the engine's progress and ride callbacks only post to a ProgressRelay
 // (devices/safety/progress_relay.h), whose own thread of normal scheduling emits progress()
-// and ride(); finished() waits until the relays have emitted what was posted. Both are
-// thinned to one per 20 ms of wall time so a fast rehearsal cannot flood the GUI's queue.
+// and ride(); finished() waits until the relays have emitted what was posted. The relays
+// pace both to one per 20 ms of wall time, the newest, so a fast rehearsal cannot flood the
+// GUI's queue and the last one (100 %, a session's last sample) still arrives.
 // episode() (training, never real time: every episode is a point of the curve) is direct.
 #include <QObject>
 #include <QString>
 #include <atomic>
-#include <chrono>
 #include <memory>
 #include <optional>
 
@@ -77,7 +77,6 @@ class StageWorker : public QObject {
   std::optional<project::RiderProject> project_;
   std::atomic<bool> cancel_{false};
   project::TestKillHook kill_hook_;  // tests only; reads FESCYCLE_TEST_KILL_AT once
-  std::chrono::steady_clock::time_point last_ride_{}, last_progress_{};
   // last: their threads emit this object's signals, so they stop first
   devices::ProgressRelay<devices::ProgressUpdate> progress_relay_;
   devices::ProgressRelay<RideSample> ride_relay_;
