@@ -141,7 +141,7 @@ Result<std::vector<session::PlannedSession>> plannedSessions(const PipelineOptio
                                                              const Pattern& model_based);
 // One planned session ridden: rest, park, ride, statistics, its transitions (the
 // result's first_transition is 0). A cancelled ride ends early with stop_reason
-// "cancelled"; the caller checks options.cancel.
+// "cancelled" (stop_cause cancelled); the caller checks options.cancel.
 //
 // A ride the safety layer stopped for a fault (stale crank data, a controller lapse, a
 // device's fault, a lost device, an emergency stop) is never one of the sessions, whether
