@@ -95,7 +95,14 @@ std::int64_t rowsOfRun(const store::Store& db) {
 // One project taken through every stage, the way a user with interruptions would.
 class RiderProjectStages : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  // The shared run is built in the first test's SetUp, not in SetUpTestSuite: GoogleTest
+  // skips every test of a suite whose SetUpTestSuite fails and CTest counts those skips as
+  // passes, so a broken build of the run went unseen; a failing SetUp fails its test.
+  void SetUp() override {
+    if (state_ == nullptr) build();
+    ASSERT_TRUE(state_->complete) << "the shared run did not build (the first test says why)";
+  }
+  static void build() {
     state_ = new State;
     State& s = *state_;
     // the reference: the whole method in one call
@@ -183,6 +190,7 @@ class RiderProjectStages : public ::testing::Test {
     ASSERT_TRUE(loaded) << loaded.error();
     s.loaded = std::move(loaded).value();
     s.project = std::move(p);
+    s.complete = true;
   }
   static void TearDownTestSuite() { delete state_; }
 
@@ -198,6 +206,7 @@ class RiderProjectStages : public ::testing::Test {
     std::vector<std::string> session_summaries;
     std::string refused_session, refused_model;
     std::unique_ptr<project::RiderProject> project;
+    bool complete = false;  // build() ran to its end
   };
   static State* state_;
 };

@@ -188,7 +188,14 @@ TEST(RunSettingsUpdate, AllowedChangesAreStoredAndReadBackExactly) {
 // after training), with refused changes tried at every stage.
 class RunSettingsUpdateStages : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  // The shared run is built in the first test's SetUp, not in SetUpTestSuite: GoogleTest
+  // skips every test of a suite whose SetUpTestSuite fails and CTest counts those skips as
+  // passes, so a broken build of the run went unseen; a failing SetUp fails its test.
+  void SetUp() override {
+    if (state_ == nullptr) build();
+    ASSERT_TRUE(state_->done) << "the shared run did not build (the first test says why)";
+  }
+  static void build() {
     state_ = new State;
     State& s = *state_;
     const fes::Setup setup = fes::testing::shippedDefaultSetup();
