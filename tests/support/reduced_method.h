@@ -1,7 +1,7 @@
 #pragma once
 // The method on a reduced budget, for the tests that ride its rider stages or all of it on
 // a virtual rider in seconds: an untrained agent with the shipped pattern (the rider
-// stages without a training) and the reduced options (10 SAC episodes of one learner,
+// stages without a training) and the reduced options (40 SAC episodes of one learner,
 // 10 CQL steps, 5-s evaluations).
 #include "pipeline/pipeline.h"
 #include "rl/sac.h"
@@ -32,8 +32,10 @@ struct ReducedMethod {
 inline pipeline::PipelineOptions reducedPipelineOptions(const ReducedMethod& reduced = {}) {
   pipeline::PipelineOptions options;
   options.seed = 1;
-  options.beta = 0.1;  // a pattern that stimulates after only 10 episodes
-  options.training.max_episodes = 10;
+  // a pattern that cycles after 40 episodes of one learner (the wizard's test budget;
+  // 10 episodes of the delayed-actor trainer learn one that stalls in session 2)
+  options.beta = 0.1;
+  options.training.max_episodes = 40;
   options.training.learners = 1;
   options.plan.sessions = reduced.sessions;
   options.finetune.gradient_steps = 10;
