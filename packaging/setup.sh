@@ -56,6 +56,25 @@ slowest_tests() {
   awk '/^---/ { exit } NF == 3 { printf "%8.1f  %s\n", $3, $1 }' "$cost" | sort -rn | awk 'NR <= 10'
 }
 
+# ctest with its output also in $1 (a log), then a check of that log for skipped tests:
+# GoogleTest reports every test of a suite whose SetUpTestSuite failed as skipped, and CTest
+# counts a skip as a pass, so a skip fails the run here. The one deliberate skip is
+# RealTimeThread's on a machine that does not permit SCHED_FIFO.
+ctest_without_skips() {
+  local log="$1"
+  shift
+  local status=0
+  ctest "$@" 2>&1 | tee "$log" || status=1
+  local skipped
+  skipped=$(grep -E '^[[:space:]]+[0-9]+ - .+ \(Skipped\)$' "$log" | grep -v ' - RealTimeThread[.]' || true)
+  if [[ -n "$skipped" ]]; then
+    echo "setup: tests skipped (a failed SetUpTestSuite reads as a skip; none may be):"
+    echo "$skipped"
+    status=1
+  fi
+  return "$status"
+}
+
 # Every fuzz target (tests/fuzz) for FES_FUZZ_SECONDS each, three at a time (two rounds of
 # six on the 2-core CI machine; each still fuzzes its full time), on a copy of its
 # committed corpus in the build tree (the repository is not modified); prints the
@@ -108,7 +127,7 @@ sanitizer_stage() {
   local status=0
   export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}"
   export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-  ctest --preset asan || status=1
+  ctest_without_skips build/asan/ctest.log --preset asan || status=1
   slowest_tests build/asan
   local tested=$SECONDS
   run_fuzzers || status=1
@@ -135,7 +154,7 @@ case "$mode" in
     build ci
     export QT_QPA_PLATFORM=offscreen
     status=0
-    ctest --preset ci "$@" || status=$?
+    ctest_without_skips build/ci/ctest.log --preset ci "$@" || status=$?
     slowest_tests build/ci
     sanitizer_stage || status=1
     exit "$status"
