@@ -33,7 +33,7 @@ inline pipeline::PipelineOptions reducedPipelineOptions(const ReducedMethod& red
   pipeline::PipelineOptions options;
   options.seed = 1;
   // a pattern that cycles after 40 episodes of one learner (the wizard's test budget;
-  // 10 episodes of the delayed-actor trainer learn one that stalls in session 2)
+  // seed 1: 46 RPM, all ten sessions cycle; 10 episodes keep both channels on, 0 RPM)
   options.beta = 0.1;
   options.training.max_episodes = 40;
   options.training.learners = 1;

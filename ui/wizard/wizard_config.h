@@ -6,11 +6,13 @@
 // 10-s evaluations and sessions played as fast as the CPU allows. It is the same as
 //   fescycle --headless --max-episodes 40 --learners 1 --finetune-steps 100
 //            --evaluation-seconds 10 [--seed N] [--muscles M] [--beta B]
-// so a project the wizard makes on it holds the patterns that command learns. Forty is the
-// first budget whose pattern cycles on the default setup with seed 1 (20 episodes: 0 RPM;
-// 30: stalls from session 2; 40: 39 RPM and all ten sessions cycle), so the pages a test
-// drives show a real ride. For tests and rehearsals only: forty episodes of one learner do
-// not learn the pattern a rider should ride.
+// so a project the wizard makes on it holds the patterns that command learns. Forty, so
+// that the pages a test drives show a real ride: one learner's shorter budgets often learn
+// a pattern that does not cycle on the default setup (seed 1, beta 0.1: 10 episodes keep
+// both channels on, 0 RPM; beta 1 before the delayed actor: 20 episodes 0 RPM, 30 stall
+// from session 2), while forty cycle (beta 0.1: 46 RPM, all ten sessions; beta 1: 34 RPM,
+// five of the ten sessions' variants stall). For tests and rehearsals only: forty episodes
+// of one learner do not learn the pattern a rider should ride.
 #include <QString>
 #include <QStringList>
 #include <cstdint>
