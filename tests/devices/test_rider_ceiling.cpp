@@ -1,0 +1,109 @@
+// The sim-to-real study's ceiling search (engine/study/rider_ceiling.h) on the rider
+// "model": noise-free and without fatigue, so a pattern scores the same on every ride and
+// the search's answers are exact. Evaluations are shortened to 8 s from one start angle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../support/shipped_resources.h"
+#include "pipeline/pipeline.h"
+#include "session/session_plan.h"
+#include "study/rider_ceiling.h"
+#include "study/sim_to_real.h"
+#include "virtual_rig/virtual_rig.h"
+
+namespace {
+
+using namespace fes;
+
+std::unique_ptr<devices::VirtualRig> modelRider() {
+  auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "model", {},
+                                         devices::limitsFromSettings({}, "default").value());
+  EXPECT_TRUE(rig) << rig.error();
+  return std::move(rig).value();
+}
+
+pipeline::PipelineOptions shortEvaluation() {
+  pipeline::PipelineOptions method;
+  method.muscles = 2;
+  method.evaluation_s = 8.0;
+  return method;
+}
+
+double circularGap(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), 360.0);
+  return std::min(d, 360.0 - d);
+}
+
+double scoreOf(devices::VirtualRig& rig, const Pattern& p) {
+  auto e = pipeline::evaluateOnRider(rig, shortEvaluation(), "check", p);
+  EXPECT_TRUE(e) << e.error();
+  return e ? e->mean_rpm : 0.0;
+}
+
+TEST(RiderCeiling, CyclingMeanCountsAStartFailureAsZero) {
+  EXPECT_NEAR(study::cyclingMean({20.0, 3.0, 31.0}), 17.0, 1e-12);
+  EXPECT_NEAR(study::cyclingMean({study::kCyclingRpm}), study::kCyclingRpm, 1e-12);
+  EXPECT_DOUBLE_EQ(study::cyclingMean({}), 0.0);
+}
+
+TEST(RiderCeiling, RecoversADisplacedLocalOptimumAndRidesItAgainToTheSameScore) {
+  auto rig = modelRider();
+  const Pattern shipped = fes::testing::shippedDefaultPattern();
+  study::CeilingOptions options;
+  options.max_evaluations = 40;
+  options.same_widths = true;
+  const auto first = study::searchRiderCeiling(*rig, shortEvaluation(), {0.0}, {shipped}, options);
+  ASSERT_TRUE(first) << first.error();
+  // an independent ride of the shipped pattern: the search can only improve on it
+  const double shipped_rpm = scoreOf(*rig, shipped);
+  EXPECT_GE(first->search_rpm, shipped_rpm);
+  // the rider has no noise or fatigue: the fresh ride reproduces the search's score
+  ASSERT_EQ(first->rpm.size(), 1U);
+  EXPECT_NEAR(first->mean_rpm, first->search_rpm, 1e-9);
+  EXPECT_NEAR(scoreOf(*rig, first->pattern), first->search_rpm, 1e-9);
+  for (size_t i = 0; i < shipped.muscles.size(); ++i) {  // widths kept, whole degrees
+    const auto width = [](const StimulationWindow& w) {
+      return std::fmod(w.off_deg - w.on_deg + 360.0, 360.0);
+    };
+    EXPECT_NEAR(width(first->pattern.muscles[i]), std::round(width(shipped.muscles[i])), 1e-9);
+  }
+
+  // displaced 24 deg later as a whole, the search finds its way back
+  const Pattern displaced = session::adjustPattern(first->pattern, {"later", 24.0, 0.0, 0.0});
+  const double displaced_rpm = scoreOf(*rig, displaced);
+  const auto again =
+      study::searchRiderCeiling(*rig, shortEvaluation(), {0.0}, {displaced}, options);
+  ASSERT_TRUE(again) << again.error();
+  EXPECT_GT(first->search_rpm - displaced_rpm, 0.5) << "the displacement must cost cadence";
+  // back to within the search's own improvement threshold of the first optimum
+  EXPECT_GE(again->mean_rpm, first->search_rpm - options.min_improvement_rpm);
+  // the quadriceps window sits where it did; the hamstrings' optimum is flat (measured:
+  // 8 deg later costs 0.02 RPM, below the 0.1 RPM a move must gain), so it may stop short
+  EXPECT_LE(circularGap(again->pattern.muscles[0].on_deg, first->pattern.muscles[0].on_deg), 4.0);
+  EXPECT_LE(circularGap(again->pattern.muscles[1].on_deg, first->pattern.muscles[1].on_deg), 12.0);
+  EXPECT_LE(again->evaluations, options.max_evaluations + 1);  // + the start pattern
+}
+
+TEST(RiderCeiling, StartsFromTheBestOfItsStartPatterns) {
+  auto rig = modelRider();
+  const Pattern shipped = fes::testing::shippedDefaultPattern();
+  const Pattern poor = session::adjustPattern(shipped, {"much later", 90.0, 0.0, 0.0});
+  study::CeilingOptions options;
+  options.max_evaluations = 2;  // the two starts only: no poll fits the budget
+  const auto c =
+      study::searchRiderCeiling(*rig, shortEvaluation(), {0.0}, {poor, shipped}, options);
+  ASSERT_TRUE(c) << c.error();
+  EXPECT_EQ(c->evaluations, 2);
+  EXPECT_NEAR(c->search_rpm, scoreOf(*rig, shipped), 1e-9);
+  EXPECT_NEAR(c->pattern.muscles[0].on_deg, std::round(shipped.muscles[0].on_deg), 1e-9);
+}
+
+TEST(RiderCeiling, RefusesASearchWithoutAStartPatternOrAngle) {
+  auto rig = modelRider();
+  const Pattern shipped = fes::testing::shippedDefaultPattern();
+  EXPECT_FALSE(study::searchRiderCeiling(*rig, shortEvaluation(), {0.0}, {}));
+  EXPECT_FALSE(study::searchRiderCeiling(*rig, shortEvaluation(), {}, {shipped}));
+}
+
+}  // namespace
