@@ -92,6 +92,15 @@ nlohmann::ordered_json riderJson(const study::StudyRider& r) {
   row["sessions"] = sessions;
   row["fine_tuned"] = nlohmann::ordered_json::parse(toJson(r.fine_tuned));
   row["transitions"] = r.transitions;
+  if (r.ceiling) {
+    row["ceiling"] = {{"pattern", nlohmann::ordered_json::parse(toJson(r.ceiling->pattern))},
+                      {"rpm_per_start", r.ceiling->rpm},
+                      {"rpm", r.ceiling->mean_rpm},
+                      {"search_rpm", r.ceiling->search_rpm},
+                      {"gain_percent", r.ceiling_gain_percent},
+                      {"evaluations", r.ceiling->evaluations},
+                      {"wall_s", r.ceiling_wall_s}};
+  }
   row["timings_s"] = {{"sessions", r.timings.sessions_s},
                       {"finetune", r.timings.finetune_s},
                       {"evaluation", r.timings.evaluation_s}};
@@ -122,9 +131,19 @@ int runSimToRealStudy(const QStringList& arguments) {
       "start-check",
       "Deliver the fine-tuned pattern only when it wins short check rides of both patterns "
       "from start angles between the evaluation's (else keep the model-based one).");
+  const QCommandLineOption ceiling_opt(
+      "ceiling",
+      "After the evaluations, search the pattern's ON/OFF angles on the rider itself (N "
+      "candidates, each ridden from every evaluation start angle): how much faster the rider "
+      "could ride at all. A yardstick for the fine-tuning, not a step of the method.",
+      "N");
+  const QCommandLineOption same_widths_opt(
+      "ceiling-same-widths",
+      "The ceiling search keeps every window's width and only moves windows: the best timing "
+      "of the same stimulation.");
   const PipelineCliOptions method;
   parser.addOptions({setup_opt, muscles_opt, seed_opt, seeds_opt, control_opt, riders_opt,
-                     first_opt, repeats_opt, out_opt, check_opt});
+                     first_opt, repeats_opt, out_opt, check_opt, ceiling_opt, same_widths_opt});
   parser.addOptions(method.all());
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
@@ -156,6 +175,18 @@ int runSimToRealStudy(const QStringList& arguments) {
                    " is not a whole number in [1, 8]");
   }
   options.start_check = parser.isSet(check_opt);
+  if (parser.isSet(same_widths_opt) && !parser.isSet(ceiling_opt)) {
+    return invalid("--ceiling-same-widths needs --ceiling N");
+  }
+  options.ceiling_search.same_widths = parser.isSet(same_widths_opt);
+  if (parser.isSet(ceiling_opt)) {
+    options.ceiling = true;
+    if (!parseBoundedInteger(parser.value(ceiling_opt), 10, 1000,
+                             &options.ceiling_search.max_evaluations)) {
+      return invalid("--ceiling = " + parser.value(ceiling_opt).toStdString() +
+                     " is not a whole number of candidates in [10, 1000]");
+    }
+  }
   if (parser.isSet(control_opt)) options.riders.push_back("model");
   for (int k = 0; k < riders; ++k) {
     options.riders.push_back(std::to_string(static_cast<long long>(first) + k));
@@ -205,6 +236,11 @@ int runSimToRealStudy(const QStringList& arguments) {
                   f.gain_percent,
                   f.win ? "win" : (f.loss ? "loss" : (f.comparable ? "within" : "none")),
                   compactWindows(r.fine_tuned).c_str(), r.transitions, check.c_str());
+      if (r.ceiling) {
+        std::printf("%-6s ceiling %s: %s RPM, %+.1f %% over model-based (%d candidates, %.0f s)\n",
+                    "", compactWindows(r.ceiling->pattern).c_str(), joined(r.ceiling->rpm).c_str(),
+                    r.ceiling_gain_percent, r.ceiling->evaluations, r.ceiling_wall_s);
+      }
     }
     std::fflush(stdout);
   };
@@ -242,6 +278,10 @@ int runSimToRealStudy(const QStringList& arguments) {
     j["assisted_start"] = po.session.assisted_start;
     j["discard_start_up"] = po.transitions.discard_start_up;
     j["start_check"] = options.start_check;
+    if (options.ceiling) {
+      j["ceiling_candidates"] = options.ceiling_search.max_evaluations;
+      j["ceiling_same_widths"] = options.ceiling_search.same_widths;
+    }
     nlohmann::ordered_json table = nlohmann::ordered_json::array();
     for (const study::StudyRider& r : done->riders) table.push_back(riderJson(r));
     j["riders"] = table;
@@ -259,7 +299,12 @@ int runSimToRealStudy(const QStringList& arguments) {
                          {"model_based_start_failures", g.model_based_start_failures},
                          {"delivered_start_failures", g.fine_tuned_start_failures},
                          {"riders_newly_stalled", g.riders_newly_stalled},
-                         {"start_check_kept_model_based", g.delivered_model_based}});
+                         {"start_check_kept_model_based", g.delivered_model_based},
+                         {"ceiling_riders", g.ceiling_riders},
+                         {"mean_ceiling_gain_percent", g.mean_ceiling_gain_percent},
+                         {"median_ceiling_gain_percent", g.median_ceiling_gain_percent},
+                         {"mean_delivered_gain_with_ceiling_percent",
+                          g.mean_delivered_gain_with_ceiling_percent}});
     }
     j["summary"] = summary;
     const std::string error =

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cstdio>
 
 namespace fes::study {
@@ -108,6 +109,17 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
   rider.comparison = rider.delivered_fine_tuned
                          ? rider.fine_tuned_comparison
                          : compareRepeats(rider.model_based_rpm, rider.model_based_rpm);
+  if (options.ceiling) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto c = searchRiderCeiling(rig, method, rider.start_deg,
+                                {r->model_based, r->fine_tuned.pattern}, options.ceiling_search);
+    if (!c) return Error{"rider " + spec + ": " + c.error()};
+    rider.ceiling_wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double mb_rpm = rider.comparison.model_based_rpm;
+    rider.ceiling_gain_percent = starts(mb_rpm) ? 100.0 * (c->mean_rpm / mb_rpm - 1.0) : 0.0;
+    rider.ceiling = std::move(c).value();
+  }
   return rider;
 }
 
@@ -172,7 +184,23 @@ RiderComparison compareRepeats(const std::vector<double>& model_based_rpm,
 
 bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
                                  const std::vector<double>& fine_tuned_rpm) {
-  return compareRepeats(model_based_rpm, fine_tuned_rpm).win;
+  const RiderComparison c = compareRepeats(model_based_rpm, fine_tuned_rpm);
+  if (!c.win) return false;
+  // A start the check gains must not buy a slower ride: from the angles both patterns
+  // started from, the fine-tuned one may not be slower beyond the spread (rider 16, seed
+  // 2: a start gained from 60 deg won the check, and the pattern rode 4.3 % slower from
+  // every evaluation angle; CQL.md, "With the delayed-actor trainer").
+  double mb = 0.0, ft = 0.0;
+  int both = 0;
+  const size_t n = std::min(model_based_rpm.size(), fine_tuned_rpm.size());
+  for (size_t k = 0; k < n; ++k) {
+    if (starts(model_based_rpm[k]) && starts(fine_tuned_rpm[k])) {
+      mb += model_based_rpm[k];
+      ft += fine_tuned_rpm[k];
+      ++both;
+    }
+  }
+  return both == 0 || (ft - mb) / both >= -c.spread_rpm;
 }
 
 std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,
@@ -182,7 +210,7 @@ std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,
        {RiderGroup::control, RiderGroup::selection, RiderGroup::held_out, RiderGroup::profile}) {
     GroupSummary s;
     s.group = g;
-    std::vector<double> gains, spreads;
+    std::vector<double> gains, spreads, ceiling_gains, delivered_with_ceiling;
     for (const StudyRider& r : riders) {
       if (r.group != g || (seed && r.seed != *seed)) continue;
       ++s.riders;
@@ -200,11 +228,19 @@ std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,
       s.fine_tuned_start_failures += r.comparison.fine_tuned_start_failures;
       s.riders_newly_stalled += r.comparison.new_start_failures > 0 ? 1 : 0;
       s.delivered_model_based += r.delivered_fine_tuned ? 0 : 1;
+      if (r.ceiling && starts(r.comparison.model_based_rpm)) {
+        ceiling_gains.push_back(r.ceiling_gain_percent);
+        delivered_with_ceiling.push_back(r.comparison.gain_percent);
+      }
     }
     if (s.riders == 0) continue;
     s.mean_gain_percent = mean(gains);
     s.median_gain_percent = median(gains);
     s.mean_spread_rpm = mean(spreads);
+    s.ceiling_riders = static_cast<int>(ceiling_gains.size());
+    s.mean_ceiling_gain_percent = mean(ceiling_gains);
+    s.median_ceiling_gain_percent = median(ceiling_gains);
+    s.mean_delivered_gain_with_ceiling_percent = mean(delivered_with_ceiling);
     out.push_back(s);
   }
   return out;
@@ -290,6 +326,14 @@ std::string formatSummary(const SimToRealStudy& study) {
     if (g.delivered_model_based > 0) {
       text += "; start check kept " + std::to_string(g.delivered_model_based) +
               " on the model-based pattern";
+    }
+    if (g.ceiling_riders > 0) {
+      std::snprintf(line, sizeof line,
+                    "; ceiling on %d riders: gain mean %+.1f %%, median %+.1f %% (delivered "
+                    "on them %+.1f %%)",
+                    g.ceiling_riders, g.mean_ceiling_gain_percent, g.median_ceiling_gain_percent,
+                    g.mean_delivered_gain_with_ceiling_percent);
+      text += line;
     }
     text += "\n";
   };

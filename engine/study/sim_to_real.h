@@ -21,6 +21,7 @@
 #include "pattern/pattern.h"
 #include "pipeline/pipeline.h"
 #include "session/rig_ports.h"
+#include "study/rider_ceiling.h"
 
 namespace fes::study {
 
@@ -103,6 +104,12 @@ struct StudyRider {
   std::vector<StudySession> sessions;
   std::size_t transitions = 0;
   pipeline::PipelineTimings timings;
+  // SimToRealOptions::ceiling: the best pattern a search on the rider itself found
+  // (rider_ceiling.h), its gain over the model-based pattern's evaluations (0 when that
+  // pattern does not start the rider), and the search's wall time
+  std::optional<RiderCeiling> ceiling;
+  double ceiling_gain_percent = 0.0;
+  double ceiling_wall_s = 0.0;
 };
 
 struct StudySeed {
@@ -125,6 +132,11 @@ struct GroupSummary {
   int delivered_model_based = 0;  // riders the start check gave the model-based pattern
   double mean_gain_percent = 0.0, median_gain_percent = 0.0;
   double mean_spread_rpm = 0.0;  // over the riders with a result
+  // over the riders with a ceiling search whose model-based pattern starts them: the
+  // ceiling's gain and the delivered pattern's, so the share of the reachable gain
+  int ceiling_riders = 0;
+  double mean_ceiling_gain_percent = 0.0, median_ceiling_gain_percent = 0.0;
+  double mean_delivered_gain_with_ceiling_percent = 0.0;
 };
 // One entry per group present, in enum order; over all seeds unless `seed` is given.
 std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,
@@ -147,6 +159,10 @@ struct SimToRealOptions {
   // delivered.
   bool start_check = false;
   double check_s = 10.0;  // as long as a session; cadence after the first 5 s
+  // after the evaluations, a ceiling search on the rider from the model-based and the
+  // fine-tuned patterns (rider_ceiling.h): a yardstick, not a step of the product
+  bool ceiling = false;
+  CeilingOptions ceiling_search;
   RigFactory make_rig;
   std::function<void(const StudySeed&)> on_seed;    // after each training
   std::function<void(const StudyRider&)> on_rider;  // after each rider
@@ -160,6 +176,9 @@ struct SimToRealStudy {
 };
 
 // The start check's verdict on the check rides (per check angle): deliver fine-tuned?
+// It must win them by the study's rule (compareRepeats) and, from the angles both
+// patterns started from, ride no slower beyond the spread: a start gained is no reason
+// to hand over a pattern that cycles slower.
 bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
                                  const std::vector<double>& fine_tuned_rpm);
 
