@@ -459,6 +459,7 @@ TEST(DdsBusFaults, EachFaultStopsSafelyKeepsTheRideAndTheSameCommandResumes) {
     // session through the safety layer, which is right, as test_wizard_dds_rig allows once;
     // the stop then cleared (the stream was back): that ride is kept as stopped early and
     // session 1 ridden again (sessionRows leaves it out). Any other stop fails.
+    // by its text: a ride reloaded from the store carries no stop_cause (store_read.cpp)
     const std::string& why = done.recording.stop_reason;
     if (done.recording.stopped_by_safety &&
         (why == "stale crank data" || why.find("lapse") != std::string::npos)) {

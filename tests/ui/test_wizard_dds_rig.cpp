@@ -247,8 +247,8 @@ void TestWizardDdsRig::oneSessionOnTheBike() {
         (rec.samples.empty() ? std::string("start") : std::to_string(rec.samples.back().time_s)) +
         " s";
     if (rec.stopped_by_safety && attempt == 1 &&
-        (rec.stop_reason == "stale crank data" ||
-         rec.stop_reason.find("lapse") != std::string::npos)) {
+        (rec.stop_cause == session::StopCause::stale_crank_data ||
+         rec.stop_cause == session::StopCause::controller_lapse)) {
       std::printf(
           "session 1 stopped by the safety layer (%s): a starved process on this "
           "loaded machine; kept as stopped early, riding session 1 again for the check\n",
