@@ -1,5 +1,6 @@
 #include "study/rider_ceiling.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -21,10 +22,10 @@ struct Edges {
 Edges edgesOf(const Pattern& p) {
   Edges e;
   for (const StimulationWindow& w : p.muscles) {
-    const int on = wrap360(static_cast<int>(std::lround(w.on_deg)));
-    const int off = wrap360(static_cast<int>(std::lround(w.off_deg)));
-    e.on.push_back(on);
-    e.width.push_back(wrap360(off - on));
+    e.on.push_back(wrap360(static_cast<int>(std::lround(w.on_deg))));
+    // the width to the whole degree, never 0 or 360 (a window of 359.9 deg stays one)
+    const double width = std::fmod(w.off_deg - w.on_deg + 360.0, 360.0);
+    e.width.push_back(std::clamp(static_cast<int>(std::lround(width)), 1, 359));
   }
   return e;
 }

@@ -80,6 +80,22 @@ bool wins(const nlohmann::json& mb, const nlohmann::json& ft) {
          f - m > std::max(rangeOf(mb), rangeOf(ft));
 }
 
+// the start check's rule: a win by the study's rule, and from the angles both patterns
+// started from, the fine-tuned one no slower beyond the spread
+bool checkDelivers(const nlohmann::json& mb, const nlohmann::json& ft) {
+  if (!wins(mb, ft)) return false;
+  double m = 0.0, f = 0.0;
+  int both = 0;
+  for (size_t k = 0; k < mb.size(); ++k) {
+    if (mb[k].get<double>() >= kCyclingRpm && ft[k].get<double>() >= kCyclingRpm) {
+      m += mb[k].get<double>();
+      f += ft[k].get<double>();
+      ++both;
+    }
+  }
+  return both == 0 || (f - m) / both >= -std::max(rangeOf(mb), rangeOf(ft));
+}
+
 const nlohmann::json* groupSummary(const nlohmann::json& j, const std::string& group) {
   for (const auto& g : j.at("summary")) {
     if (g.at("group") == group) return &g;
@@ -144,9 +160,10 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
     EXPECT_EQ(row.at("fine_tuned_loss"), started && (new_failures > 0 || mb - ft > ft_spread))
         << row.dump();
     // the start check: both patterns from 60, 180, 300 deg; fine-tuned delivered only
-    // when it wins those rides by the same rule
+    // when it wins those rides by the same rule and rides no slower where both started
     EXPECT_EQ(row.at("check_start_deg"), nlohmann::json::array({60.0, 180.0, 300.0}));
-    const bool delivered_ft = wins(row.at("check_model_based_rpm"), row.at("check_fine_tuned_rpm"));
+    const bool delivered_ft =
+        checkDelivers(row.at("check_model_based_rpm"), row.at("check_fine_tuned_rpm"));
     EXPECT_EQ(row.at("delivered"), delivered_ft ? "fine_tuned" : "model_based") << row.dump();
     // the delivered pattern's verdict: the fine-tuned one's, or none (the model-based
     // pattern against itself)
@@ -183,7 +200,7 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
 TEST(SimToRealStudy, RiderWithoutUsableSessionsIsRecordedAndTheStudyGoesOn) {
   const StudyRun study = runStudy(
       "--riders 2 --first-rider 19 --repeats 1 --discard-start-up --max-episodes 30 "
-      "--finetune-steps 100",
+      "--finetune-steps 100 --ceiling 12 --ceiling-same-widths",
       "study_no_data.json");
   ASSERT_FALSE(study.json.is_null());
   const auto& r = study.run;
@@ -202,6 +219,44 @@ TEST(SimToRealStudy, RiderWithoutUsableSessionsIsRecordedAndTheStudyGoesOn) {
   EXPECT_NEAR(held_out->at("mean_gain_percent").get<double>(),
               j["riders"][0].at("gain_percent").get<double>() / 2.0, 1e-9);
   EXPECT_NE(r.out.find("no result"), std::string::npos) << r.out;
+
+  // the ceiling search (--ceiling 12 --ceiling-same-widths) on the rider with a result
+  EXPECT_EQ(j.at("ceiling_candidates"), 12);
+  EXPECT_EQ(j.at("ceiling_same_widths"), true);
+  EXPECT_FALSE(failed.contains("ceiling"));
+  const auto& row = j["riders"][0];
+  ASSERT_TRUE(row.contains("ceiling")) << row.dump();
+  const auto& c = row.at("ceiling");
+  ASSERT_EQ(c.at("rpm_per_start").size(), 1u);
+  EXPECT_NEAR(c.at("rpm").get<double>(), meanOf(c.at("rpm_per_start")), 1e-9);
+  const int evaluations = c.at("evaluations");
+  EXPECT_GE(evaluations, 2) << "the model-based and the fine-tuned pattern";
+  EXPECT_LE(evaluations, 12);
+  const double mb = row.at("model_based_rpm");
+  const bool started = mb >= kCyclingRpm;
+  EXPECT_NEAR(c.at("gain_percent").get<double>(),
+              started ? 100.0 * (c.at("rpm").get<double>() / mb - 1.0) : 0.0, 1e-9);
+  // same widths: each window of the ceiling is one of a start pattern's, moved (to the
+  // whole degree, and never wider than 359 deg)
+  const auto width = [](const nlohmann::json& w) {
+    const double deg =
+        std::fmod(w.at("off_deg").get<double>() - w.at("on_deg").get<double>() + 360.0, 360.0);
+    return std::clamp(std::round(deg), 1.0, 359.0);
+  };
+  const auto& windows = c.at("pattern").at("muscles");
+  const auto& ft_windows = row.at("fine_tuned").at("muscles");
+  const auto& mb_windows = j["model_based"][0].at("model_based").at("muscles");
+  ASSERT_EQ(windows.size(), ft_windows.size());
+  bool like_ft = true, like_mb = true;
+  for (size_t i = 0; i < windows.size(); ++i) {
+    like_ft = like_ft && std::abs(width(windows[i]) - width(ft_windows[i])) < 1e-9;
+    like_mb = like_mb && std::abs(width(windows[i]) - width(mb_windows[i])) < 1e-9;
+  }
+  EXPECT_TRUE(like_ft || like_mb) << c.dump();
+  EXPECT_EQ(held_out->at("ceiling_riders"), started ? 1 : 0);
+  EXPECT_NEAR(held_out->at("mean_ceiling_gain_percent").get<double>(),
+              started ? c.at("gain_percent").get<double>() : 0.0, 1e-9);
+  EXPECT_NE(r.out.find("ceiling"), std::string::npos) << r.out;
 }
 
 }  // namespace

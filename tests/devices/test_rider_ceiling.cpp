@@ -99,6 +99,21 @@ TEST(RiderCeiling, StartsFromTheBestOfItsStartPatterns) {
   EXPECT_NEAR(c->pattern.muscles[0].on_deg, std::round(shipped.muscles[0].on_deg), 1e-9);
 }
 
+// A fine-tuned pattern can stimulate a muscle all the way round (0 -> 359.9 deg): to the
+// whole degree that window is 359 deg wide, not an empty one.
+TEST(RiderCeiling, KeepsANearlyFullWindowAWindow) {
+  auto rig = modelRider();
+  Pattern full = fes::testing::shippedDefaultPattern();
+  full.muscles[1].on_deg = 0.0;
+  full.muscles[1].off_deg = 359.9;
+  study::CeilingOptions options;
+  options.max_evaluations = 1;
+  const auto c = study::searchRiderCeiling(*rig, shortEvaluation(), {0.0}, {full}, options);
+  ASSERT_TRUE(c) << c.error();
+  EXPECT_DOUBLE_EQ(c->pattern.muscles[1].on_deg, 0.0);
+  EXPECT_DOUBLE_EQ(c->pattern.muscles[1].off_deg, 359.0);
+}
+
 TEST(RiderCeiling, RefusesASearchWithoutAStartPatternOrAngle) {
   auto rig = modelRider();
   const Pattern shipped = fes::testing::shippedDefaultPattern();
