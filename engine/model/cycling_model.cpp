@@ -18,6 +18,29 @@ bool validPhysiology(const Physiology& p) {
          p.passive_damping_scale >= 0.0 && p.passive_damping_scale <= 10.0;
 }
 
+bool validMuscleStructure(const MuscleStructure& m) {
+  for (const auto* scales : {&m.optimal_fiber_length_scale, &m.moment_arm_scale}) {
+    for (double s : *scales) {
+      if (!(s >= 0.5 && s <= 2.0)) return false;
+    }
+  }
+  return true;
+}
+
+// A true muscle's structure (MuscleStructure) on the model's path of `group`. Before the
+// path tables are built: they sample evaluatePath, which applies the moment-arm scale.
+void applyMuscleStructure(const MuscleStructure& structure, int group, const model::LegScale& scale,
+                          model::MusclePath& path) {
+  path.parameters.optimal_fiber_length_m *= structure.optimal_fiber_length_scale[group];
+  const double moment_arm_scale = structure.moment_arm_scale[group];
+  if (moment_arm_scale != 1.0) {
+    path.reference_length_m =
+        model::evaluatePath(path, kMomentArmReferenceHip_rad, kMomentArmReferenceKnee_rad, scale)
+            .length_m;
+    path.moment_arm_scale = moment_arm_scale;
+  }
+}
+
 }  // namespace
 
 Excitation excitationFromPattern(const Pattern& pattern, double crank_rad) {
@@ -37,7 +60,7 @@ Result<CyclingModel> CyclingModel::build(const Setup& setup, const ModelOptions&
   }
   if (options.physics_substeps < 1 || options.control_step_s <= 0.0 ||
       options.solver_iterations < 1 || !(options.loop_erp > 0.0 && options.loop_erp <= 1.0) ||
-      !validPhysiology(options.physiology)) {
+      !validPhysiology(options.physiology) || !validMuscleStructure(options.muscle_structure)) {
     return Error{source + ": invalid model options"};
   }
   CyclingModel m;
@@ -79,6 +102,7 @@ Result<CyclingModel> CyclingModel::build(const Setup& setup, const ModelOptions&
         // FES-induced activation is slower than natural activation (paper: 100 ms)
         m.muscles_[leg][i].parameters.activation_time_constant_s =
             options.physiology.fes_activation_time_constant_s;
+        applyMuscleStructure(options.muscle_structure, group, m.leg_scale_, m.muscles_[leg][i]);
       }
     }
   }

@@ -3,6 +3,7 @@
 // afterwards (like MuJoCo's mjModel). All mutable simulation data lives in
 // CyclingState; `step` reads the model and advances a state.
 #include <array>
+#include <numbers>
 #include <vector>
 
 #include "core/result.h"
@@ -29,6 +30,30 @@ struct Physiology {
   bool operator==(const Physiology&) const = default;
 };
 
+// How a true body's stimulated muscles differ in structure from the model's, per
+// stimulated group and alike in both legs (a virtual rider's structural gap,
+// devices/virtual_cyclist/RIDERS.md; MUSCLES.md). Ones: the model exactly, to the bit. The
+// learner's model never sets them.
+struct MuscleStructure {
+  // each muscle's optimal fibre length l_opt times this, the tendon slack length and the
+  // pennation at l_opt unchanged: the force-length operating point through the turn moves
+  // (shorter fibres: chronic shortening, sarcomeres lost in paralysed, atrophied muscle);
+  // the maximum shortening velocity, in l_opt per second, follows l_opt
+  std::array<double, kMuscleGroupCount> optimal_fiber_length_scale{{1.0, 1.0, 1.0}};
+  // every moment arm about hip and knee times this, and the muscle-tendon length's change
+  // from its length at the reference posture (kMomentArmReferenceHip_rad, ..Knee_rad) times
+  // it too, so r = -dL/dq holds (bone and insertion geometry differ between people)
+  std::array<double, kMuscleGroupCount> moment_arm_scale{{1.0, 1.0, 1.0}};
+  bool operator==(const MuscleStructure&) const = default;
+};
+
+// The posture where a moment-arm scale keeps the model's muscle-tendon length: hip flexed
+// 85 deg, knee 70 deg, the middle of the shipped rigs' joint ranges (hip 54.8-117.0 deg,
+// knee 28.8-113.7 deg), so that the moment-arm scale changes the torque per force and the
+// excursion through the turn and the fibre-length scale, not it, moves the operating point.
+inline constexpr double kMomentArmReferenceHip_rad = 85.0 * std::numbers::pi / 180.0;
+inline constexpr double kMomentArmReferenceKnee_rad = -70.0 * std::numbers::pi / 180.0;
+
 struct ModelOptions {
   double control_step_s = 0.05;   // the RL time step; physics substeps divide it
   int physics_substeps = 14;      // 50 ms / 14 = 3.57 ms physics step
@@ -40,6 +65,7 @@ struct ModelOptions {
   bool trainer_losses = true;  // rolling resistance + viscous loss
   double gravity_m_s2 = 9.81;
   Physiology physiology{};
+  MuscleStructure muscle_structure{};
 };
 
 // Moments about one leg's hip and knee, N m, OpenSim signs (RIG.md): hip positive

@@ -273,6 +273,12 @@ MuscleGeometry evaluatePath(const MusclePath& path, double q_hip_rad, double q_k
   out.length_m = length;
   out.moment_arm_hip_m = -dl_dqh;
   out.moment_arm_knee_m = -dl_dqk;
+  if (path.moment_arm_scale != 1.0) {  // the identity skips it: the model's path to the bit
+    const double s = path.moment_arm_scale;
+    out.length_m = path.reference_length_m + s * (length - path.reference_length_m);
+    out.moment_arm_hip_m *= s;
+    out.moment_arm_knee_m *= s;
+  }
   return out;
 }
 

@@ -80,6 +80,12 @@ struct MusclePath {
   std::vector<PathPoint> points;
   MuscleParameters parameters;  // lengths scaled consistently with the path
   WrapCylinder wrap;            // at most one per muscle
+  // A true muscle's moment arms against the model's (a virtual rider's structural gap,
+  // fes::MuscleStructure): evaluatePath returns every moment arm times moment_arm_scale and
+  // the length's change from reference_length_m (its length at the reference posture) times
+  // it too, so r = -dL/dq still holds. 1: the model's path, exactly (nothing is computed).
+  double moment_arm_scale = 1.0;
+  double reference_length_m = 0.0;
 };
 
 struct MuscleGeometry {
@@ -97,9 +103,9 @@ struct LegScale {
 std::vector<MusclePath> buildLegMuscles(Side side, const LegScale& scale);
 
 // Length and analytic moment arms at hip angle q_hip and knee angle q_knee (OpenSim
-// signs: hip flexion positive, knee flexion negative). Allocation-free.
-// `scale` must be the one the path was built with (it places the knee, the calcaneus
-// and the moving points).
+// signs: hip flexion positive, knee flexion negative), with the path's moment-arm scale.
+// Allocation-free. `scale` must be the one the path was built with (it places the knee,
+// the calcaneus and the moving points).
 MuscleGeometry evaluatePath(const MusclePath& path, double q_hip_rad, double q_knee_rad,
                             const LegScale& scale);
 
