@@ -38,6 +38,8 @@ constexpr std::array<double, 3> kSamplePeriods_s{0.002, 0.005, 0.010};
 constexpr double kStructuralGapShare = 0.5;  // of the drawn riders
 constexpr Range kPelvisTilt_deg{-5.0, 15.0};
 constexpr Range kLegMassScale{0.7, 1.0};
+constexpr Range kOptimalFiberLengthScale{0.95, 1.10};  // each stimulated group
+constexpr Range kMomentArmScale{0.85, 1.15};         // each stimulated group
 
 double draw(std::mt19937_64& rng, Range r) { return r.lo + (r.hi - r.lo) * rl::uniform01(rng); }
 
@@ -196,7 +198,16 @@ RiderTruth drawRider(std::uint64_t seed) {
   const bool structural = rl::uniform01(rng) < kStructuralGapShare;
   const double pelvis_tilt_deg = draw(rng, kPelvisTilt_deg);
   const double leg_mass_scale = draw(rng, kLegMassScale);
-  if (structural) t.structure = {pelvis_tilt_deg, leg_mass_scale};
+  // the stimulated muscles' structure, after every older draw (so each seed keeps the rest
+  // of its rider) and, like the tilt, drawn for every seed: fibre lengths of quadriceps,
+  // hamstrings, gluteus, then their moment arms
+  MuscleStructure muscles;
+  for (double& s : muscles.optimal_fiber_length_scale) s = draw(rng, kOptimalFiberLengthScale);
+  for (double& s : muscles.moment_arm_scale) s = draw(rng, kMomentArmScale);
+  if (structural) {
+    t.structure = {
+        .pelvis_tilt_deg = pelvis_tilt_deg, .leg_mass_scale = leg_mass_scale, .muscles = muscles};
+  }
   return t;
 }
 
@@ -312,6 +323,19 @@ std::string validateRiderTruth(const RiderTruth& t) {
   if (!finiteIn(t.structure.leg_mass_scale, 0.3, 2.0)) {
     return outside("structure.leg_mass_scale", t.structure.leg_mass_scale, 0.3, 2.0, "(factor)");
   }
+  // the limits CyclingModel::build accepts
+  for (int g = 0; g < kMuscleGroupCount; ++g) {
+    const std::string group = std::string("[") + toString(static_cast<MuscleGroup>(g)) + "]";
+    const MuscleStructure& m = t.structure.muscles;
+    if (!finiteIn(m.optimal_fiber_length_scale[g], 0.5, 2.0)) {
+      return outside("structure.muscles.optimal_fiber_length_scale" + group,
+                     m.optimal_fiber_length_scale[g], 0.5, 2.0, "(factor)");
+    }
+    if (!finiteIn(m.moment_arm_scale[g], 0.5, 2.0)) {
+      return outside("structure.muscles.moment_arm_scale" + group, m.moment_arm_scale[g], 0.5, 2.0,
+                     "(factor)");
+    }
+  }
   const SensorParameters& s = t.sensor;
   if (s.counts_per_revolution < 0 || s.counts_per_revolution > (1 << 20)) {
     return outside("sensor.counts_per_revolution", s.counts_per_revolution, 0, 1 << 20,
@@ -355,6 +379,13 @@ Result<Setup> trueSetupOf(const Setup& measured, const RiderTruth& truth) {
   return Error{"rider \"" + truth.name +
                "\": no share of its measurement error keeps the setup \"" + measured.name +
                "\" valid"};
+}
+
+ModelOptions trueModelOptionsOf(const RiderTruth& truth) {
+  ModelOptions options;
+  options.physiology = truth.physiology;
+  options.muscle_structure = truth.structure.muscles;
+  return options;
 }
 
 }  // namespace fes::devices

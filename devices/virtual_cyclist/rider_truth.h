@@ -70,13 +70,17 @@ struct TrainerTruth {
 };
 
 // How the person's body differs from the model's structure, not only in scale (issue
-// 18): the model's hip angle is the seat's recline, and its leg segments are an
-// able-bodied model's scaled by body mass. A pelvis tilted off the backrest moves every
-// hip-spanning muscle's fibre length and moment arm at every crank angle; atrophied legs
-// are lighter than the tables say. Zero / one: the model's structure.
+// 18): the model's hip angle is the seat's recline, its leg segments are an able-bodied
+// model's scaled by body mass, and its muscles are gait10dof18musc's scaled by segment
+// length. A pelvis tilted off the backrest moves every hip-spanning muscle's fibre length
+// and moment arm at every crank angle; atrophied legs are lighter than the tables say;
+// the stimulated muscles' fibres may be shorter and their moment arms other than the
+// model's. Zero / ones: the model's structure.
 struct StructuralGap {
   double pelvis_tilt_deg = 0.0;  // posterior (more reclined) positive, added to the seat angle
   double leg_mass_scale = 1.0;   // true leg segment masses and inertias / the model's
+  // per stimulated group, both legs alike: optimal fibre length and moment-arm scales
+  MuscleStructure muscles{};
   bool operator==(const StructuralGap&) const = default;
 };
 
@@ -122,5 +126,9 @@ std::string validateRiderTruth(const RiderTruth& truth);
 // scale (the model scales only the leg segments by it). If the error would push a setup near its
 // limits out of validation, the error is halved (up to 8 times) until it passes.
 Result<Setup> trueSetupOf(const Setup& measured, const RiderTruth& truth);
+
+// The options of the rider's true model (with trueSetupOf's setup): its physiology and its
+// stimulated muscles' structure (truth.structure.muscles); the rest the model's defaults.
+ModelOptions trueModelOptionsOf(const RiderTruth& truth);
 
 }  // namespace fes::devices

@@ -54,9 +54,8 @@ Result<std::unique_ptr<VirtualCyclist>> VirtualCyclist::create(
   }
   auto true_setup = trueSetupOf(measured, truth);
   if (!true_setup) return Error{true_setup.error()};
-  ModelOptions options;
-  options.physiology = truth.physiology;
-  auto model = CyclingModel::build(true_setup.value(), options, "rider \"" + truth.name + "\"");
+  auto model = CyclingModel::build(true_setup.value(), trueModelOptionsOf(truth),
+                                   "rider \"" + truth.name + "\"");
   if (!model) return Error{model.error()};
   return std::unique_ptr<VirtualCyclist>(
       new VirtualCyclist(std::move(model).value(), truth, settings));
