@@ -310,7 +310,7 @@ TEST(RiderStructure, TheMuscleScalesChangeTheRide) {
     return fes::simulatePattern(model.value(), pattern, o).mean_rpm;
   };
   const double on_model = ride({});
-  std::printf("model %.1f RPM\n", on_model);
+  std::printf("model %.2f RPM\n", on_model);
   int riders = 0;
   double largest_change = 0.0;
   for (std::uint64_t seed = 1; seed <= 30; ++seed) {
@@ -321,7 +321,7 @@ TEST(RiderStructure, TheMuscleScalesChangeTheRide) {
     posture_only.muscles = {};
     const double without_muscles = ride(posture_only);
     const double whole = ride(gap);
-    std::printf("rider %2llu: pelvis and legs %.1f RPM, whole gap %.1f RPM\n",
+    std::printf("rider %2llu: pelvis and legs %.2f RPM, whole gap %.2f RPM\n",
                 static_cast<unsigned long long>(seed), without_muscles, whole);
     EXPECT_NE(whole, without_muscles) << seed;
     largest_change = std::max(largest_change, std::abs(whole - without_muscles));
