@@ -209,6 +209,27 @@ TEST(MuscleStructure, ScalesChangeTheRideAndImplausibleOnesAreRejected) {
   EXPECT_LT(on_short, on_model - 1.0);
   EXPECT_GT(on_long, on_model + 1.0);
   EXPECT_LT(on_small, on_model - 1.0);
+  // where shorter fibres stop the ride (why RIDERS.md draws them no shorter than x0.95):
+  // the model's vasti reach 1.36 l_opt at the default rig's deepest knee flexion, and a
+  // few per cent less l_opt puts their passive force in the way of the crank's start
+  const auto fibres = [&](double quadriceps, double hamstrings, double gluteus) {
+    fes::MuscleStructure m;
+    m.optimal_fiber_length_scale = {quadriceps, hamstrings, gluteus};
+    return fes::simulatePattern(buildWith(m), pattern, o).mean_rpm;
+  };
+  const double quad_093 = fibres(0.93, 1.0, 1.0), quad_092 = fibres(0.92, 1.0, 1.0);
+  const double ham_085 = fibres(1.0, 0.85, 1.0), ham_080 = fibres(1.0, 0.80, 1.0);
+  const double all_093 = fibres(0.93, 0.93, 0.93), all_092 = fibres(0.92, 0.92, 0.92);
+  std::printf(
+      "fibres: quadriceps x0.93 %.2f RPM, x0.92 %.2f; hamstrings x0.85 %.2f, x0.80 %.2f; "
+      "all x0.93 %.2f, x0.92 %.2f\n",
+      quad_093, quad_092, ham_085, ham_080, all_093, all_092);
+  EXPECT_GT(quad_093, 40.0);
+  EXPECT_LT(quad_092, 5.0);
+  EXPECT_GT(ham_085, 40.0);
+  EXPECT_LT(ham_080, 5.0);
+  EXPECT_GT(all_093, 40.0);
+  EXPECT_LT(all_092, 5.0);
   for (const double bad : {0.3, 2.5, std::nan("")}) {
     fes::ModelOptions options;
     options.muscle_structure.moment_arm_scale[1] = bad;
