@@ -184,23 +184,12 @@ RiderComparison compareRepeats(const std::vector<double>& model_based_rpm,
 
 bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
                                  const std::vector<double>& fine_tuned_rpm) {
-  const RiderComparison c = compareRepeats(model_based_rpm, fine_tuned_rpm);
-  if (!c.win) return false;
-  // A start the check gains must not buy a slower ride: from the angles both patterns
-  // started from, the fine-tuned one may not be slower beyond the spread (rider 16, seed
-  // 2: a start gained from 60 deg won the check, and the pattern rode 4.3 % slower from
-  // every evaluation angle; CQL.md, "With the delayed-actor trainer").
-  double mb = 0.0, ft = 0.0;
-  int both = 0;
-  const size_t n = std::min(model_based_rpm.size(), fine_tuned_rpm.size());
-  for (size_t k = 0; k < n; ++k) {
-    if (starts(model_based_rpm[k]) && starts(fine_tuned_rpm[k])) {
-      mb += model_based_rpm[k];
-      ft += fine_tuned_rpm[k];
-      ++both;
-    }
-  }
-  return both == 0 || (ft - mb) / both >= -c.spread_rpm;
+  // A start gained counts, even at a slower steady cadence: a rider the model-based
+  // pattern cannot start from some angles needs a push there. Demanding "no slower where
+  // both start" as well was measured and not kept (CQL.md, "Fourth pass"): on riders 11-30
+  // it kept riders 24 and 30 (seed 2: +43 % and +185 %, start rescues) on the model-based
+  // pattern to spare rider 16 a 4.3 % loss.
+  return compareRepeats(model_based_rpm, fine_tuned_rpm).win;
 }
 
 std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,

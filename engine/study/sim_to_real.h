@@ -176,9 +176,7 @@ struct SimToRealStudy {
 };
 
 // The start check's verdict on the check rides (per check angle): deliver fine-tuned?
-// It must win them by the study's rule (compareRepeats) and, from the angles both
-// patterns started from, ride no slower beyond the spread: a start gained is no reason
-// to hand over a pattern that cycles slower.
+// It must win them by the study's rule (compareRepeats), where a start gained counts.
 bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
                                  const std::vector<double>& fine_tuned_rpm);
 

@@ -80,22 +80,6 @@ bool wins(const nlohmann::json& mb, const nlohmann::json& ft) {
          f - m > std::max(rangeOf(mb), rangeOf(ft));
 }
 
-// the start check's rule: a win by the study's rule, and from the angles both patterns
-// started from, the fine-tuned one no slower beyond the spread
-bool checkDelivers(const nlohmann::json& mb, const nlohmann::json& ft) {
-  if (!wins(mb, ft)) return false;
-  double m = 0.0, f = 0.0;
-  int both = 0;
-  for (size_t k = 0; k < mb.size(); ++k) {
-    if (mb[k].get<double>() >= kCyclingRpm && ft[k].get<double>() >= kCyclingRpm) {
-      m += mb[k].get<double>();
-      f += ft[k].get<double>();
-      ++both;
-    }
-  }
-  return both == 0 || (f - m) / both >= -std::max(rangeOf(mb), rangeOf(ft));
-}
-
 const nlohmann::json* groupSummary(const nlohmann::json& j, const std::string& group) {
   for (const auto& g : j.at("summary")) {
     if (g.at("group") == group) return &g;
@@ -160,10 +144,9 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
     EXPECT_EQ(row.at("fine_tuned_loss"), started && (new_failures > 0 || mb - ft > ft_spread))
         << row.dump();
     // the start check: both patterns from 60, 180, 300 deg; fine-tuned delivered only
-    // when it wins those rides by the same rule and rides no slower where both started
+    // when it wins those rides by the same rule
     EXPECT_EQ(row.at("check_start_deg"), nlohmann::json::array({60.0, 180.0, 300.0}));
-    const bool delivered_ft =
-        checkDelivers(row.at("check_model_based_rpm"), row.at("check_fine_tuned_rpm"));
+    const bool delivered_ft = wins(row.at("check_model_based_rpm"), row.at("check_fine_tuned_rpm"));
     EXPECT_EQ(row.at("delivered"), delivered_ft ? "fine_tuned" : "model_based") << row.dump();
     // the delivered pattern's verdict: the fine-tuned one's, or none (the model-based
     // pattern against itself)

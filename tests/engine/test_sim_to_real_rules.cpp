@@ -112,8 +112,9 @@ TEST(SimToRealStudyRules, TheStartCheckDeliversOnlyAPatternThatWinsIt) {
   EXPECT_FALSE(startCheckDeliversFineTuned({1.0, 0.0, 2.0}, {3.0, 4.0, 0.0}));  // no one cycles
   // a start gained from the first angle, at the same steady cadence (within the spread)
   EXPECT_TRUE(startCheckDeliversFineTuned({0.0, 45.9, 46.1}, {45.8, 46.0, 45.9}));
-  // rider 16, seed 2: a start gained, but 2.4 RPM slower from both angles both started from
-  EXPECT_FALSE(startCheckDeliversFineTuned({0.0, 45.9, 46.1}, {43.5, 43.7, 43.6}));
+  // a start gained outweighs a slower steady cadence (rider 16, seed 2: 2.4 RPM slower
+  // where both started; CQL.md, "Fourth pass", says why this is kept)
+  EXPECT_TRUE(startCheckDeliversFineTuned({0.0, 45.9, 46.1}, {43.5, 43.7, 43.6}));
   // the fine-tuned pattern starts the rider from an angle the model-based one never does
   EXPECT_TRUE(startCheckDeliversFineTuned({0.0, 0.0, 0.0}, {20.0, 0.0, 0.0}));
 }
