@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <numbers>
 #include <vector>
 
@@ -21,8 +20,10 @@ namespace {
 
 using fes::devices::RiderTruth;
 
-// FNV-1a over the bits of every field of a rider but its structural gap, so that a pinned
-// value checks every older field to the bit.
+// FNV-1a over every field of a rider but its structural gap, each value to 1e-9 (a pinned
+// value checks every older field): not to the bit, because the draws' a + (b - a) u is
+// fused into one multiply-add by the ci preset (GCC, x86-64-v3) and not by the asan one
+// (clang), which moves the last bits.
 std::uint64_t fingerprintWithoutStructure(const RiderTruth& t) {
   std::uint64_t h = 1469598103934665603ull;
   const auto add = [&h](std::uint64_t v) {
@@ -32,9 +33,7 @@ std::uint64_t fingerprintWithoutStructure(const RiderTruth& t) {
     }
   };
   const auto add_double = [&add](double v) {
-    std::uint64_t u = 0;
-    std::memcpy(&u, &v, sizeof u);
-    add(u);
+    add(static_cast<std::uint64_t>(std::llround(v * 1e9)));
   };
   for (const char c : t.name) add(static_cast<std::uint64_t>(c));
   add(t.noise_seed);
@@ -175,28 +174,31 @@ std::array<double, 4> trueRide(const RiderTruth& truth, double seconds = 3.0) {
 }
 
 // Riders 2, 5, 7 have no gap: every field and their true model's ride are what they were
-// before the muscle scales existed (pinned on that code, GCC 12, the ci preset).
+// before the muscle scales existed (pinned on that code, GCC 12, the ci preset, where the
+// fingerprint of every field's bits matched too).
 TEST(RiderStructure, RidersWithoutTheGapAreTheRidersTheyWere) {
   struct Pin {
     std::uint64_t seed, fingerprint;
   };
-  for (const Pin& pin : {Pin{2, 0xf8edd03982c9e6f9ull}, Pin{5, 0xc9e8f1a2aa9589cbull},
-                         Pin{7, 0xa3b573e50e8d305eull}}) {
+  for (const Pin& pin : {Pin{2, 0x1169a4d3b01e7997ull}, Pin{5, 0x390a407bc7802014ull},
+                         Pin{7, 0x6441c8d303eb5734ull}}) {
     const RiderTruth t = fes::devices::drawRider(pin.seed);
     EXPECT_EQ(fingerprintWithoutStructure(t), pin.fingerprint) << pin.seed;
     EXPECT_EQ(t.structure, fes::devices::StructuralGap{}) << pin.seed;
   }
   // rider 2 does not start from 0 deg with the default pattern; 5 and 7 ride
+  // to 1e-6 RPM: another compiler's rounding (see the fingerprint) moves the last bits,
+  // any change to the ride moves these by far more
   const std::array<double, 4> five = trueRide(fes::devices::drawRider(5));
-  EXPECT_EQ(five[0], 53.777001786005371);
-  EXPECT_EQ(five[1], 63.849176776584564);
-  EXPECT_EQ(five[2], 78.704490074435199);
-  EXPECT_EQ(five[3], 69.10044576360005);
+  EXPECT_NEAR(five[0], 53.777001786005371, 1e-6);
+  EXPECT_NEAR(five[1], 63.849176776584564, 1e-6);
+  EXPECT_NEAR(five[2], 78.704490074435199, 1e-6);
+  EXPECT_NEAR(five[3], 69.10044576360005, 1e-6);
   const std::array<double, 4> seven = trueRide(fes::devices::drawRider(7));
-  EXPECT_EQ(seven[0], 39.733155213357279);
-  EXPECT_EQ(seven[1], 48.538479485691397);
-  EXPECT_EQ(seven[2], 52.913298031592653);
-  EXPECT_EQ(seven[3], 54.052201960730606);
+  EXPECT_NEAR(seven[0], 39.733155213357279, 1e-6);
+  EXPECT_NEAR(seven[1], 48.538479485691397, 1e-6);
+  EXPECT_NEAR(seven[2], 52.913298031592653, 1e-6);
+  EXPECT_NEAR(seven[3], 54.052201960730606, 1e-6);
 }
 
 // Riders with the gap keep every older draw (pelvis tilt and leg mass included) and add
@@ -206,15 +208,15 @@ TEST(RiderStructure, RidersWithTheGapKeepTheirOlderDraws) {
     std::uint64_t seed, fingerprint;
     double pelvis_tilt_deg, leg_mass_scale;
   };
-  for (const Pin& pin : {Pin{1, 0xe416251ef22b7921ull, 12.706091135010132, 0.77853244389835008},
-                         Pin{11, 0x09126a1f05f36f0eull, 14.461698862398682, 0.89791970570756863},
-                         Pin{13, 0x2cd804428151019aull, 4.8080100860139012, 0.85094787430052665},
-                         Pin{14, 0x425d5b2b4d380484ull, -3.3494223752730279, 0.81972307423340496},
-                         Pin{19, 0xe94e63d78a5a4e8full, 10.158413739563279, 0.7042145298103446}}) {
+  for (const Pin& pin : {Pin{1, 0x1c87d377e1c5f925ull, 12.706091135010132, 0.77853244389835008},
+                         Pin{11, 0x6f14acda04c9db23ull, 14.461698862398682, 0.89791970570756863},
+                         Pin{13, 0x3e0db5f29f2cc2ceull, 4.8080100860139012, 0.85094787430052665},
+                         Pin{14, 0x2024838ba6f9ec20ull, -3.3494223752730279, 0.81972307423340496},
+                         Pin{19, 0x684dc32a49d1f529ull, 10.158413739563279, 0.7042145298103446}}) {
     const RiderTruth t = fes::devices::drawRider(pin.seed);
     EXPECT_EQ(fingerprintWithoutStructure(t), pin.fingerprint) << pin.seed;
-    EXPECT_EQ(t.structure.pelvis_tilt_deg, pin.pelvis_tilt_deg) << pin.seed;
-    EXPECT_EQ(t.structure.leg_mass_scale, pin.leg_mass_scale) << pin.seed;
+    EXPECT_NEAR(t.structure.pelvis_tilt_deg, pin.pelvis_tilt_deg, 1e-12) << pin.seed;
+    EXPECT_NEAR(t.structure.leg_mass_scale, pin.leg_mass_scale, 1e-12) << pin.seed;
     EXPECT_NE(t.structure.muscles, fes::MuscleStructure{}) << pin.seed;
   }
 }

@@ -55,9 +55,11 @@ std::vector<std::array<double, 2>> postures() {
 }
 
 // The cadence of the default pattern on the default setup from 0 deg, pinned on the code
-// before MuscleStructure existed (GCC 12, the ci preset): samples 40, 80, 119 of a 3 s
-// ride (every 25 ms) and the mean over its second half.
-TEST(MuscleStructure, IdentityScalesRideLikeTheModelToTheBit) {
+// before MuscleStructure existed (GCC 12, the ci preset, where it matched to the bit):
+// samples 40, 80, 119 of a 3 s ride (every 25 ms) and the mean over its second half. To
+// 1e-6 RPM, because clang (the asan preset) does not fuse multiply-adds as the ci preset
+// does and moves the last bits; a change to the model moves them by far more.
+TEST(MuscleStructure, IdentityScalesRideLikeTheModel) {
   const fes::CyclingModel model = buildWith({});
   fes::SimulationOptions o;
   o.seconds = 3.0;
@@ -66,10 +68,10 @@ TEST(MuscleStructure, IdentityScalesRideLikeTheModelToTheBit) {
       fes::simulatePattern(model, fes::testing::shippedDefaultPattern(), o,
                            [&](const fes::TraceSample& s) { rpm.push_back(s.cadence_rpm); });
   ASSERT_EQ(rpm.size(), 120u);
-  EXPECT_EQ(rpm[40], 47.058553833358225);
-  EXPECT_EQ(rpm[80], 58.759321800030122);
-  EXPECT_EQ(rpm[119], 55.868256856976267);
-  EXPECT_EQ(summary.mean_rpm, 55.214387007276983);
+  EXPECT_NEAR(rpm[40], 47.058553833358225, 1e-6);
+  EXPECT_NEAR(rpm[80], 58.759321800030122, 1e-6);
+  EXPECT_NEAR(rpm[119], 55.868256856976267, 1e-6);
+  EXPECT_NEAR(summary.mean_rpm, 55.214387007276983, 1e-6);
 }
 
 TEST(MuscleStructure, MomentArmScaleMultipliesTheGroupsMomentArmsOnly) {
