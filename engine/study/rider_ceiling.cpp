@@ -42,12 +42,6 @@ Pattern patternOf(const Pattern& base, const Edges& e) {
 
 }  // namespace
 
-double cyclingMean(const std::vector<double>& rpm_per_start) {
-  double sum = 0.0;
-  for (double x : rpm_per_start) sum += x >= kCyclingRpm ? x : 0.0;
-  return rpm_per_start.empty() ? 0.0 : sum / static_cast<double>(rpm_per_start.size());
-}
-
 Result<RiderCeiling> searchRiderCeiling(session::SessionRig& rig,
                                         const pipeline::PipelineOptions& method,
                                         const std::vector<double>& start_deg,

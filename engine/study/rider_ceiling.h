@@ -48,8 +48,4 @@ Result<RiderCeiling> searchRiderCeiling(session::SessionRig& rig,
                                         const std::vector<Pattern>& starts,
                                         const CeilingOptions& options = {});
 
-// The mean of per-start cadences with a start failure (below kCyclingRpm) as 0: the
-// study's score of a pattern on a rider.
-double cyclingMean(const std::vector<double>& rpm_per_start);
-
 }  // namespace fes::study

@@ -23,13 +23,6 @@ double median(std::vector<double> v) {
 
 bool starts(double rpm) { return rpm >= kCyclingRpm; }
 
-// cadence per repeat with a start failure as 0
-std::vector<double> cyclingCadence(const std::vector<double>& rpm) {
-  std::vector<double> out;
-  for (double x : rpm) out.push_back(starts(x) ? x : 0.0);
-  return out;
-}
-
 // max - min over the repeats that started (0 with fewer than two)
 double startedRange(const std::vector<double>& rpm) {
   std::vector<double> started;
@@ -125,6 +118,12 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
 
 }  // namespace
 
+double cyclingMean(const std::vector<double>& rpm_per_start) {
+  double sum = 0.0;
+  for (double x : rpm_per_start) sum += starts(x) ? x : 0.0;
+  return rpm_per_start.empty() ? 0.0 : sum / static_cast<double>(rpm_per_start.size());
+}
+
 const char* toString(RiderGroup group) {
   switch (group) {
     case RiderGroup::control:
@@ -164,8 +163,8 @@ std::vector<double> checkStartAngles(int repeats) {
 RiderComparison compareRepeats(const std::vector<double>& model_based_rpm,
                                const std::vector<double>& fine_tuned_rpm) {
   RiderComparison c;
-  c.model_based_rpm = mean(cyclingCadence(model_based_rpm));
-  c.fine_tuned_rpm = mean(cyclingCadence(fine_tuned_rpm));
+  c.model_based_rpm = cyclingMean(model_based_rpm);
+  c.fine_tuned_rpm = cyclingMean(fine_tuned_rpm);
   c.spread_rpm = std::max(startedRange(model_based_rpm), startedRange(fine_tuned_rpm));
   c.gain_rpm = c.fine_tuned_rpm - c.model_based_rpm;
   c.gain_percent =

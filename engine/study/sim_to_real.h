@@ -30,6 +30,10 @@ namespace fes::study {
 // neither a win nor a loss.
 inline constexpr double kCyclingRpm = 5.0;
 
+// The mean of per-start cadences with a start failure (below kCyclingRpm) as 0: the
+// study's score of a pattern on a rider (compareRepeats, the ceiling search).
+double cyclingMean(const std::vector<double>& rpm_per_start);
+
 // Which question a rider answers in the report.
 enum class RiderGroup {
   control,    // "model": identical to the model the pattern was trained on
