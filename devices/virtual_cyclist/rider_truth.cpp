@@ -39,7 +39,7 @@ constexpr double kStructuralGapShare = 0.5;  // of the drawn riders
 constexpr Range kPelvisTilt_deg{-5.0, 15.0};
 constexpr Range kLegMassScale{0.7, 1.0};
 constexpr Range kOptimalFiberLengthScale{0.95, 1.10};  // each stimulated group
-constexpr Range kMomentArmScale{0.85, 1.15};         // each stimulated group
+constexpr Range kMomentArmScale{0.85, 1.15};           // each stimulated group
 
 double draw(std::mt19937_64& rng, Range r) { return r.lo + (r.hi - r.lo) * rl::uniform01(rng); }
 
@@ -324,15 +324,16 @@ std::string validateRiderTruth(const RiderTruth& t) {
     return outside("structure.leg_mass_scale", t.structure.leg_mass_scale, 0.3, 2.0, "(factor)");
   }
   // the limits CyclingModel::build accepts
+  constexpr double lo = kMinMuscleStructureScale, hi = kMaxMuscleStructureScale;
   for (int g = 0; g < kMuscleGroupCount; ++g) {
     const std::string group = std::string("[") + toString(static_cast<MuscleGroup>(g)) + "]";
     const MuscleStructure& m = t.structure.muscles;
-    if (!finiteIn(m.optimal_fiber_length_scale[g], 0.5, 2.0)) {
+    if (!finiteIn(m.optimal_fiber_length_scale[g], lo, hi)) {
       return outside("structure.muscles.optimal_fiber_length_scale" + group,
-                     m.optimal_fiber_length_scale[g], 0.5, 2.0, "(factor)");
+                     m.optimal_fiber_length_scale[g], lo, hi, "(factor)");
     }
-    if (!finiteIn(m.moment_arm_scale[g], 0.5, 2.0)) {
-      return outside("structure.muscles.moment_arm_scale" + group, m.moment_arm_scale[g], 0.5, 2.0,
+    if (!finiteIn(m.moment_arm_scale[g], lo, hi)) {
+      return outside("structure.muscles.moment_arm_scale" + group, m.moment_arm_scale[g], lo, hi,
                      "(factor)");
     }
   }

@@ -21,7 +21,7 @@ bool validPhysiology(const Physiology& p) {
 bool validMuscleStructure(const MuscleStructure& m) {
   for (const auto* scales : {&m.optimal_fiber_length_scale, &m.moment_arm_scale}) {
     for (double s : *scales) {
-      if (!(s >= 0.5 && s <= 2.0)) return false;
+      if (!(s >= kMinMuscleStructureScale && s <= kMaxMuscleStructureScale)) return false;
     }
   }
   return true;

@@ -47,6 +47,11 @@ struct MuscleStructure {
   bool operator==(const MuscleStructure&) const = default;
 };
 
+// The scales CyclingModel::build accepts in a MuscleStructure (a rider's validation
+// names them too).
+inline constexpr double kMinMuscleStructureScale = 0.5;
+inline constexpr double kMaxMuscleStructureScale = 2.0;
+
 // The posture where a moment-arm scale keeps the model's muscle-tendon length: hip flexed
 // 85 deg, knee 70 deg, the middle of the shipped rigs' joint ranges (hip 54.8-117.0 deg,
 // knee 28.8-113.7 deg), so that the moment-arm scale changes the torque per force and the
