@@ -82,8 +82,9 @@ int main(int argc, char** argv) {
            "       fescycle study sim-to-real [--setup FILE] [--muscles 2|3] [--seed N] [--beta B] "
            "[--finetune-beta B] [--riders N] [--first-rider N] [--finetune-steps N] [--cql-weight "
            "W] "
-           "[--return-steps M] [--max-episodes N] [--assisted-start] [--start-check] [--out "
-           "FILE.json]\n"
+           "[--return-steps M] [--max-episodes N] [--assisted-start] [--seeds N,M,..] [--control] "
+           "[--repeats N] [--start-check [--check-angles N]] [--ceiling N [--ceiling-same-widths]] "
+           "[--out FILE.json]\n"
            "       fescycle emg --recording FILE.csv [--out FILE] [--name NAME] [--json]\n";
     return fes::app::kExitOk;
   }

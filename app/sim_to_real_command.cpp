@@ -131,6 +131,11 @@ int runSimToRealStudy(const QStringList& arguments) {
       "start-check",
       "Deliver the fine-tuned pattern only when it wins short check rides of both patterns "
       "from start angles between the evaluation's (else keep the model-based one).");
+  const QCommandLineOption check_angles_opt(
+      "check-angles",
+      "With --start-check: its start angles, a multiple of --repeats up to 4x (default: "
+      "--repeats).",
+      "N");
   const QCommandLineOption ceiling_opt(
       "ceiling",
       "After the evaluations, search the pattern's ON/OFF angles on the rider itself (N "
@@ -143,7 +148,8 @@ int runSimToRealStudy(const QStringList& arguments) {
       "of the same stimulation.");
   const PipelineCliOptions method;
   parser.addOptions({setup_opt, muscles_opt, seed_opt, seeds_opt, control_opt, riders_opt,
-                     first_opt, repeats_opt, out_opt, check_opt, ceiling_opt, same_widths_opt});
+                     first_opt, repeats_opt, out_opt, check_opt, check_angles_opt, ceiling_opt,
+                     same_widths_opt});
   parser.addOptions(method.all());
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
@@ -175,6 +181,16 @@ int runSimToRealStudy(const QStringList& arguments) {
                    " is not a whole number in [1, 8]");
   }
   options.start_check = parser.isSet(check_opt);
+  if (parser.isSet(check_angles_opt)) {
+    if (!options.start_check) return invalid("--check-angles needs --start-check");
+    const int r = options.repeats;
+    if (!parseBoundedInteger(parser.value(check_angles_opt), r, 4 * r, &options.check_angles) ||
+        options.check_angles % r != 0) {
+      return invalid("--check-angles = " + parser.value(check_angles_opt).toStdString() +
+                     " is not a multiple of --repeats (" + std::to_string(r) + ") in [" +
+                     std::to_string(r) + ", " + std::to_string(4 * r) + "]");
+    }
+  }
   if (parser.isSet(same_widths_opt) && !parser.isSet(ceiling_opt)) {
     return invalid("--ceiling-same-widths needs --ceiling N");
   }
@@ -278,6 +294,9 @@ int runSimToRealStudy(const QStringList& arguments) {
     j["assisted_start"] = po.session.assisted_start;
     j["discard_start_up"] = po.transitions.discard_start_up;
     j["start_check"] = options.start_check;
+    if (options.start_check) {
+      j["check_angles"] = options.check_angles > 0 ? options.check_angles : options.repeats;
+    }
     if (options.ceiling) {
       j["ceiling_candidates"] = options.ceiling_search.max_evaluations;
       j["ceiling_same_widths"] = options.ceiling_search.same_widths;

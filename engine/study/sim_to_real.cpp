@@ -64,7 +64,8 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
   if (!mb || !ft) return Error{"rider " + spec + ": the method returned no evaluations"};
   if (options.start_check) {
     // before the evaluations, as the product would check before handing the pattern over
-    rider.check_start_deg = checkStartAngles(repeats);
+    rider.check_start_deg =
+        checkStartAngles(options.check_angles > 0 ? options.check_angles : repeats);
     for (const double deg : rider.check_start_deg) {
       pipeline::PipelineOptions at = method;
       at.evaluation_start_crank_deg = deg;
@@ -154,9 +155,9 @@ std::vector<double> evaluationStartAngles(int repeats) {
   return angles;
 }
 
-std::vector<double> checkStartAngles(int repeats) {
+std::vector<double> checkStartAngles(int count) {
   std::vector<double> angles;
-  for (int k = 0; k < repeats; ++k) angles.push_back(360.0 * (k + 0.5) / repeats);
+  for (int k = 0; k < count; ++k) angles.push_back(360.0 * (k + 0.5) / count);
   return angles;
 }
 
@@ -242,6 +243,14 @@ Result<SimToRealStudy> runSimToRealStudy(const CyclingModel& model,
   }
   if (options.start_check && !(options.check_s >= 5.0 && options.check_s <= 60.0)) {
     return Error{"sim-to-real study: check_s must be in [5, 60] s"};
+  }
+  if (options.check_angles != 0 &&
+      (options.check_angles < options.repeats || options.check_angles > 4 * options.repeats ||
+       options.check_angles % options.repeats != 0)) {
+    return Error{"sim-to-real study: check_angles must be 0 or a multiple of repeats (" +
+                 std::to_string(options.repeats) + ") up to " +
+                 std::to_string(4 * options.repeats) + ", got " +
+                 std::to_string(options.check_angles)};
   }
   if (options.seeds.empty() || options.riders.empty()) {
     return Error{"sim-to-real study: needs at least one seed and one rider"};

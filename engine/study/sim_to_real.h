@@ -48,9 +48,10 @@ RiderGroup riderGroupOf(const std::string& spec);
 // `repeats` start angles evenly spaced over the revolution from 0 deg (3: 0, 120, 240).
 std::vector<double> evaluationStartAngles(int repeats);
 
-// `repeats` start angles halfway between those of evaluationStartAngles (3: 60, 180,
-// 300): where the start check rides, so it never rides an evaluation's start.
-std::vector<double> checkStartAngles(int repeats);
+// `count` evenly spaced start angles, each halfway between two of a lattice of `count`
+// from 0 (3: 60, 180, 300; 6: 30, 90, ..., 330): where the start check rides. With
+// `count` a multiple of the evaluation's repeats it never rides an evaluation's start.
+std::vector<double> checkStartAngles(int count);
 
 // Both patterns' repeated evaluations on one rider (mean cadence after start-up of each
 // ride, one entry per start angle) and the study's verdict on them. A repeat below
@@ -163,6 +164,9 @@ struct SimToRealOptions {
   // delivered.
   bool start_check = false;
   double check_s = 10.0;  // as long as a session; cadence after the first 5 s
+  // check start angles, a multiple of `repeats` up to 4x (0: `repeats`); more angles find
+  // stalls in narrower bands of the crank at one ride per pattern and angle each
+  int check_angles = 0;
   // after the evaluations, a ceiling search on the rider from the model-based and the
   // fine-tuned patterns (rider_ceiling.h): a yardstick, not a step of the product
   bool ceiling = false;

@@ -172,12 +172,27 @@ TEST(CliStudy, InvalidRobustnessOptionsExitWithTwoAndWriteNothing) {
 TEST(CliStudy, InvalidFineTuningOptionsExitWithTwoAndWriteNothing) {
   const fs::path out = scratch("sim_to_real_bad.json");
   fs::remove(out);
-  for (const char* bad :
-       {"--return-steps 0", "--return-steps 201", "--return-steps 2.5", "--cql-weight -1",
-        "--cql-weight 101", "--riders 0", "--beta -0.1", "--beta 11", "--beta nan",
-        "--finetune-steps 100.5", "--riders 2.5", "--max-episodes 9", "--finetune-beta -1",
-        "--learners 9", "--cadence-input none", "--ceiling 5", "--ceiling 1001",
-        "--ceiling-same-widths"}) {
+  for (const char* bad : {"--return-steps 0",
+                          "--return-steps 201",
+                          "--return-steps 2.5",
+                          "--cql-weight -1",
+                          "--cql-weight 101",
+                          "--riders 0",
+                          "--beta -0.1",
+                          "--beta 11",
+                          "--beta nan",
+                          "--finetune-steps 100.5",
+                          "--riders 2.5",
+                          "--max-episodes 9",
+                          "--finetune-beta -1",
+                          "--learners 9",
+                          "--cadence-input none",
+                          "--ceiling 5",
+                          "--ceiling 1001",
+                          "--ceiling-same-widths",
+                          "--check-angles 6",
+                          "--check-angles 4 --start-check",
+                          "--check-angles 15 --start-check"}) {
     const CliRun r = run(std::string("study sim-to-real ") + bad + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << bad;
     const std::string option = std::string(bad).substr(0, std::string(bad).find(' '));

@@ -91,13 +91,14 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
   const StudyRun study = runStudy(
       "--control --riders 2 --first-rider 10 --seed 2 --beta 0.25 --finetune-beta 0.5 "
       "--max-episodes 30 --finetune-steps 300 --cql-weight 1.5 --return-steps 4 "
-      "--assisted-start --learners 2 --cadence-input rad-s --start-check",
+      "--assisted-start --learners 2 --cadence-input rad-s --start-check --check-angles 6",
       "study.json");
   ASSERT_FALSE(study.json.is_null());
   const auto& r = study.run;
   const auto& j = study.json;
   EXPECT_EQ(j.at("format"), "fescycle.sim-to-real/3");
   EXPECT_EQ(j.at("start_check"), true);
+  EXPECT_EQ(j.at("check_angles"), 6);
   EXPECT_EQ(j.at("seeds"), nlohmann::json::array({2}));
   EXPECT_EQ(j.at("repeats"), 3);
   EXPECT_DOUBLE_EQ(j.at("beta").get<double>(), 0.25);
@@ -143,9 +144,11 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
     EXPECT_EQ(row.at("fine_tuned_win"), wins(mb_runs, ft_runs)) << row.dump();
     EXPECT_EQ(row.at("fine_tuned_loss"), started && (new_failures > 0 || mb - ft > ft_spread))
         << row.dump();
-    // the start check: both patterns from 60, 180, 300 deg; fine-tuned delivered only
-    // when it wins those rides by the same rule
-    EXPECT_EQ(row.at("check_start_deg"), nlohmann::json::array({60.0, 180.0, 300.0}));
+    // the start check: both patterns from 30, 90, ..., 330 deg (--check-angles 6);
+    // fine-tuned delivered only when it wins those rides by the same rule
+    EXPECT_EQ(row.at("check_start_deg"),
+              nlohmann::json::array({30.0, 90.0, 150.0, 210.0, 270.0, 330.0}));
+    EXPECT_EQ(row.at("check_model_based_rpm").size(), 6u);
     const bool delivered_ft = wins(row.at("check_model_based_rpm"), row.at("check_fine_tuned_rpm"));
     EXPECT_EQ(row.at("delivered"), delivered_ft ? "fine_tuned" : "model_based") << row.dump();
     // the delivered pattern's verdict: the fine-tuned one's, or none (the model-based

@@ -3,6 +3,8 @@
 // spread), the rider groups (control, riders 1-10, held-out) and the summaries.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "study/sim_to_real.h"
 
 namespace {
@@ -104,6 +106,14 @@ TEST(SimToRealStudyRules, TheStartCheckDeliversOnlyAPatternThatWinsIt) {
   EXPECT_DOUBLE_EQ(angles[0], 60.0);
   EXPECT_DOUBLE_EQ(angles[1], 180.0);
   EXPECT_DOUBLE_EQ(angles[2], 300.0);
+  // six: every 60 deg from 30, so none is one of the three evaluations' 0, 120, 240
+  const auto six = fes::study::checkStartAngles(6);
+  ASSERT_EQ(six.size(), 6u);
+  for (size_t k = 0; k < six.size(); ++k)
+    EXPECT_DOUBLE_EQ(six[k], 30.0 + 60.0 * static_cast<double>(k));
+  for (const double e : fes::study::evaluationStartAngles(3)) {
+    for (const double c : six) EXPECT_GE(std::abs(c - e), 30.0);
+  }
   using fes::study::startCheckDeliversFineTuned;
   EXPECT_TRUE(startCheckDeliversFineTuned({20.0, 20.1, 20.0}, {21.0, 21.0, 21.1}));
   EXPECT_FALSE(startCheckDeliversFineTuned({20.0, 20.0, 20.0}, {25.0, 25.0, 0.3}));   // stalls
