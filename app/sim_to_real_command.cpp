@@ -129,8 +129,8 @@ int runSimToRealStudy(const QStringList& arguments) {
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
   const QCommandLineOption check_opt(
       "start-check",
-      "Deliver the fine-tuned pattern only when it wins short check rides of both patterns "
-      "from start angles between the evaluation's (else keep the model-based one).");
+      "Deliver the fine-tuned pattern unless it loses short check rides of both patterns "
+      "from start angles between the evaluation's (then keep the model-based one).");
   const QCommandLineOption check_angles_opt(
       "check-angles",
       "With --start-check: its start angles, a multiple of --repeats up to 4x (default: "

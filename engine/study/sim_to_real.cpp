@@ -184,12 +184,15 @@ RiderComparison compareRepeats(const std::vector<double>& model_based_rpm,
 
 bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
                                  const std::vector<double>& fine_tuned_rpm) {
-  // A start gained counts, even at a slower steady cadence: a rider the model-based
-  // pattern cannot start from some angles needs a push there. Demanding "no slower where
-  // both start" as well was measured and not kept (CQL.md, "Fourth pass"): on riders 11-30
-  // it kept riders 24 and 30 (seed 2: +43 % and +185 %, start rescues) on the model-based
-  // pattern to spare rider 16 a 4.3 % loss.
-  return compareRepeats(model_based_rpm, fine_tuned_rpm).win;
+  // The check guards against a loss; it is not a second hurdle. The fine-tuned pattern is
+  // what the rider's own sessions support, so it is delivered unless the check says it
+  // loses by the study's rule: a new start failure, or slower beyond the check's spread.
+  // A start gained counts, even at a slower steady cadence (a rider the model-based
+  // pattern cannot start from some angles needs a push there). Chosen on riders 1-10
+  // (CQL.md, "Fifth pass"): demanding a win kept 5 rider-seeds of 20 on the model-based
+  // pattern instead of 1, among them 2 fine-tuned wins, and spared no further loss.
+  // Demanding "no slower where both start" kept riders 24 and 30 (seed 2) from start rescues.
+  return !compareRepeats(model_based_rpm, fine_tuned_rpm).loss;
 }
 
 std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,

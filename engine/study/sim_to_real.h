@@ -158,10 +158,9 @@ struct SimToRealOptions {
   int repeats = 3;                  // evaluations per pattern, 1-8 start angles
   // The start check, a step the product can take before it hands over a fine-tuned
   // pattern: both patterns ride `check_s` from each of checkStartAngles(repeats) on the
-  // rider, and the fine-tuned one is delivered only when it wins that check by the
-  // study's own rule (compareRepeats: no new start failure, gain beyond the spread);
-  // otherwise the rider keeps the model-based pattern. Off: the fine-tuned pattern is
-  // delivered.
+  // rider, and the fine-tuned one is delivered unless it loses that check by the study's
+  // own rule (compareRepeats: a new start failure, or slower beyond the spread); then the
+  // rider keeps the model-based pattern. Off: the fine-tuned pattern is delivered.
   bool start_check = false;
   double check_s = 10.0;  // as long as a session; cadence after the first 5 s
   // check start angles, a multiple of `repeats` up to 4x (0: `repeats`); more angles find
@@ -184,7 +183,8 @@ struct SimToRealStudy {
 };
 
 // The start check's verdict on the check rides (per check angle): deliver fine-tuned?
-// It must win them by the study's rule (compareRepeats), where a start gained counts.
+// Yes unless it loses them by the study's rule (compareRepeats: a new start failure, or
+// slower beyond the spread); a start gained counts.
 bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
                                  const std::vector<double>& fine_tuned_rpm);
 

@@ -80,6 +80,13 @@ bool wins(const nlohmann::json& mb, const nlohmann::json& ft) {
          f - m > std::max(rangeOf(mb), rangeOf(ft));
 }
 
+// the study's loss rule: a new start failure, or slower beyond the spread
+bool loses(const nlohmann::json& mb, const nlohmann::json& ft) {
+  const double m = meanOf(mb), f = meanOf(ft);
+  return std::max(m, f) >= kCyclingRpm &&
+         (newStartFailures(mb, ft) > 0 || m - f > std::max(rangeOf(mb), rangeOf(ft)));
+}
+
 const nlohmann::json* groupSummary(const nlohmann::json& j, const std::string& group) {
   for (const auto& g : j.at("summary")) {
     if (g.at("group") == group) return &g;
@@ -140,16 +147,15 @@ TEST(SimToRealStudy, ReducedRunRecordsItsOptionsAndASummaryThatFollowsFromTheRow
     const int new_failures = newStartFailures(mb_runs, ft_runs);
     const double ft_gain = mb >= kCyclingRpm ? 100.0 * (ft / mb - 1.0) : 0.0;
     EXPECT_NEAR(row.at("fine_tuned_gain_percent").get<double>(), ft_gain, 1e-9) << row.dump();
-    const bool started = std::max(mb, ft) >= kCyclingRpm;
     EXPECT_EQ(row.at("fine_tuned_win"), wins(mb_runs, ft_runs)) << row.dump();
-    EXPECT_EQ(row.at("fine_tuned_loss"), started && (new_failures > 0 || mb - ft > ft_spread))
-        << row.dump();
+    EXPECT_EQ(row.at("fine_tuned_loss"), loses(mb_runs, ft_runs)) << row.dump();
     // the start check: both patterns from 30, 90, ..., 330 deg (--check-angles 6);
-    // fine-tuned delivered only when it wins those rides by the same rule
+    // fine-tuned delivered unless it loses those rides by the same rule
     EXPECT_EQ(row.at("check_start_deg"),
               nlohmann::json::array({30.0, 90.0, 150.0, 210.0, 270.0, 330.0}));
     EXPECT_EQ(row.at("check_model_based_rpm").size(), 6u);
-    const bool delivered_ft = wins(row.at("check_model_based_rpm"), row.at("check_fine_tuned_rpm"));
+    const bool delivered_ft =
+        !loses(row.at("check_model_based_rpm"), row.at("check_fine_tuned_rpm"));
     EXPECT_EQ(row.at("delivered"), delivered_ft ? "fine_tuned" : "model_based") << row.dump();
     // the delivered pattern's verdict: the fine-tuned one's, or none (the model-based
     // pattern against itself)

@@ -100,7 +100,7 @@ TEST(SimToRealStudyRules, AStartFailureCountsAsZeroAndIsNeverATie) {
   EXPECT_EQ(compareRepeats({fes::study::kCyclingRpm}, {4.99}).new_start_failures, 1);
 }
 
-TEST(SimToRealStudyRules, TheStartCheckDeliversOnlyAPatternThatWinsIt) {
+TEST(SimToRealStudyRules, TheStartCheckDeliversThePatternUnlessItLosesTheCheck) {
   const auto angles = fes::study::checkStartAngles(3);
   ASSERT_EQ(angles.size(), 3u);
   EXPECT_DOUBLE_EQ(angles[0], 60.0);
@@ -109,17 +109,22 @@ TEST(SimToRealStudyRules, TheStartCheckDeliversOnlyAPatternThatWinsIt) {
   // six: every 60 deg from 30, so none is one of the three evaluations' 0, 120, 240
   const auto six = fes::study::checkStartAngles(6);
   ASSERT_EQ(six.size(), 6u);
-  for (size_t k = 0; k < six.size(); ++k)
+  for (size_t k = 0; k < six.size(); ++k) {
     EXPECT_DOUBLE_EQ(six[k], 30.0 + 60.0 * static_cast<double>(k));
+  }
   for (const double e : fes::study::evaluationStartAngles(3)) {
     for (const double c : six) EXPECT_GE(std::abs(c - e), 30.0);
   }
   using fes::study::startCheckDeliversFineTuned;
   EXPECT_TRUE(startCheckDeliversFineTuned({20.0, 20.1, 20.0}, {21.0, 21.0, 21.1}));
-  EXPECT_FALSE(startCheckDeliversFineTuned({20.0, 20.0, 20.0}, {25.0, 25.0, 0.3}));   // stalls
-  EXPECT_FALSE(startCheckDeliversFineTuned({20.0, 20.0, 20.0}, {20.5, 19.5, 20.4}));  // within
+  EXPECT_FALSE(startCheckDeliversFineTuned({20.0, 20.0, 20.0}, {25.0, 25.0, 0.3}));  // stalls
+  // within the spread: the check cannot tell them apart, the rider's sessions can
+  EXPECT_TRUE(startCheckDeliversFineTuned({20.0, 20.0, 20.0}, {20.5, 19.5, 20.4}));
   EXPECT_FALSE(startCheckDeliversFineTuned({20.0, 20.0, 20.0}, {18.0, 18.0, 18.0}));  // slower
-  EXPECT_FALSE(startCheckDeliversFineTuned({1.0, 0.0, 2.0}, {3.0, 4.0, 0.0}));  // no one cycles
+  // slower by just more than the spread (0.5 RPM) is a loss; by just less it is not
+  EXPECT_FALSE(startCheckDeliversFineTuned({20.0, 20.5, 20.0}, {19.4, 19.4, 19.4}));
+  EXPECT_TRUE(startCheckDeliversFineTuned({20.0, 20.5, 20.0}, {19.9, 20.0, 19.9}));
+  EXPECT_TRUE(startCheckDeliversFineTuned({1.0, 0.0, 2.0}, {3.0, 4.0, 0.0}));  // no one cycles
   // a start gained from the first angle, at the same steady cadence (within the spread)
   EXPECT_TRUE(startCheckDeliversFineTuned({0.0, 45.9, 46.1}, {45.8, 46.0, 45.9}));
   // a start gained outweighs a slower steady cadence (rider 16, seed 2: 2.4 RPM slower
