@@ -29,7 +29,8 @@ Recording runSession(const Pattern& pattern, const std::string& name,
       const StopCause latched = rig.stimulator->stopCause();
       rec.stopped_by_safety = latched != StopCause::none;
       rec.stop_cause = rec.stopped_by_safety ? latched : StopCause::cancelled;
-      rec.stop_reason = rec.stopped_by_safety ? rig.stimulator->stopReason() : "cancelled";
+      rec.stop_reason =
+          rec.stopped_by_safety ? rig.stimulator->stopReason() : toString(StopCause::cancelled);
       if (rec.stop_reason.empty()) rec.stop_reason = "the stimulator stopped";
       break;
     }
@@ -68,7 +69,7 @@ Recording runSession(const Pattern& pattern, const std::string& name,
       rec.stop_cause = rig.stimulator->stopCause();
       if (rec.stop_cause == StopCause::none) rec.stop_cause = StopCause::refused;
       rec.stop_reason = rig.stimulator->stopReason();
-      if (rec.stop_reason.empty()) rec.stop_reason = "the stimulator refused the command";
+      if (rec.stop_reason.empty()) rec.stop_reason = toString(StopCause::refused);
       // the refused update is kept with nothing applied: what the rig showed at the stop
       // (a session refused at its first update still records its stop)
       rec.samples.push_back(s);

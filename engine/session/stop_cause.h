@@ -2,7 +2,7 @@
 // Why a session's stimulation stopped before its planned end, as a type the method decides
 // on (pipeline.h, RiddenSession): the stimulator port reports it with its text
 // (Stimulator::stopCause, stopReason) and the session runner copies both into the
-// Recording. The text is for people and may be reworded; decisions switch on this.
+// Recording. The text is for people and never parsed; decisions switch on this.
 namespace fes::session {
 
 enum class StopCause {
@@ -16,5 +16,10 @@ enum class StopCause {
   refused,           // the stimulator refused a command and gave no cause
   cancelled,         // the session was cancelled with no safety stop in force
 };
+
+// The cause in words, the head of a stop reason ("stale crank data", or with the
+// stimulator's detail "device fault: electrode off"). "" for none. The texts are stored in
+// recordings and shown to people: keep them as they are.
+const char* toString(StopCause cause);
 
 }  // namespace fes::session
