@@ -31,8 +31,8 @@ std::optional<HeadlessRig::StopTiming> HeadlessRig::stopTiming() const {
   const devices::WallSessionClock& clock = dds_->clock();
   const double off_s = clock.secondsAt(*off);
   StopTiming t;
-  const devices::SafetyFault fault = layer_->fault();
-  if (fault == devices::SafetyFault::device_fault || fault == devices::SafetyFault::lost_device) {
+  const session::StopCause fault = layer_->fault();
+  if (fault == session::StopCause::device_fault || fault == session::StopCause::lost_device) {
     if (const auto age = dds_->stimulator().statusAge()) {
       const double status_s = clock.secondsAt(std::chrono::steady_clock::now() - *age);
       t.onset_to_off_ms = (off_s - status_s) * 1e3;

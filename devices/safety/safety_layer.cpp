@@ -4,6 +4,8 @@
 #include <cmath>
 
 namespace fes::devices {
+using session::StopCause;
+
 namespace {
 
 constexpr double kTimeEps_s = 1e-9;
@@ -18,46 +20,6 @@ bool stimulates(const session::StimulationCommand& command) {
 }
 
 }  // namespace
-
-const char* toString(SafetyFault fault) {
-  switch (fault) {
-    case SafetyFault::none:
-      return "";
-    case SafetyFault::emergency_stop:
-      return "emergency stop";
-    case SafetyFault::stale_crank_data:
-      return "stale crank data";
-    case SafetyFault::crank_stall:
-      return "crank stall";
-    case SafetyFault::lost_device:
-      return "lost device";
-    case SafetyFault::device_fault:
-      return "device fault";
-    case SafetyFault::controller_lapse:
-      return "controller lapse";
-  }
-  return "unknown fault";
-}
-
-session::StopCause stopCauseOf(SafetyFault fault) {
-  switch (fault) {
-    case SafetyFault::none:
-      return session::StopCause::none;
-    case SafetyFault::emergency_stop:
-      return session::StopCause::emergency_stop;
-    case SafetyFault::stale_crank_data:
-      return session::StopCause::stale_crank_data;
-    case SafetyFault::crank_stall:
-      return session::StopCause::crank_stall;
-    case SafetyFault::lost_device:
-      return session::StopCause::lost_device;
-    case SafetyFault::device_fault:
-      return session::StopCause::device_fault;
-    case SafetyFault::controller_lapse:
-      return session::StopCause::controller_lapse;
-  }
-  return session::StopCause::refused;  // a fault this build does not know: still a stop
-}
 
 Result<std::unique_ptr<SafetyLayer>> SafetyLayer::create(StimulatorDevice& device,
                                                          session::CrankSensor& sensor,
@@ -86,13 +48,13 @@ Result<bool> SafetyLayer::startWatchdog(std::chrono::milliseconds timeout) {
   lapse_watchdog_.reset();  // joins the old one first
   lapse_watchdog_ = std::make_unique<CommandLapseWatchdog>(
       device_, timeout,
-      [this](const std::string& reason) { latch(SafetyFault::controller_lapse, reason); });
+      [this](const std::string& reason) { latch(StopCause::controller_lapse, reason); });
   return true;
 }
 
 std::string SafetyLayer::stopReason() const {
-  const SafetyFault f = fault();
-  if (f == SafetyFault::none) return {};
+  const StopCause f = fault();
+  if (f == StopCause::none) return {};
   const std::lock_guard lock(detail_mutex_);
   return fault_detail_.empty() ? toString(f) : toString(f) + std::string(": ") + fault_detail_;
 }
@@ -105,9 +67,9 @@ bool SafetyLayer::deviceFaulted() {
   const std::string text = device_.deviceFault();
   if (text.empty()) return false;
   if (text == kDeviceEmergencyStop) {
-    latch(SafetyFault::emergency_stop, "reported by the stimulator");
+    latch(StopCause::emergency_stop, "reported by the stimulator");
   } else {
-    latch(SafetyFault::device_fault, text);
+    latch(StopCause::device_fault, text);
   }
   last_sent_.channels = {};
   return true;
@@ -118,13 +80,13 @@ void SafetyLayer::stopDevice() {
   last_sent_.channels = {};
 }
 
-void SafetyLayer::latch(SafetyFault reason, const std::string& detail) {
+void SafetyLayer::latch(StopCause reason, const std::string& detail) {
   bool first = false;
   {
     // the fault is published BEFORE the stop: a send() forwarding meanwhile either lands
     // before this stop (and is stopped by it) or sees the latch after forwarding and stops
     const std::lock_guard lock(detail_mutex_);
-    SafetyFault expected = SafetyFault::none;
+    StopCause expected = StopCause::none;
     if (fault_.compare_exchange_strong(expected, reason, std::memory_order_acq_rel)) {
       fault_detail_ = detail;
       first = true;
@@ -145,7 +107,7 @@ std::optional<std::chrono::steady_clock::time_point> SafetyLayer::latchedAt() co
 
 void SafetyLayer::emergencyStop(const std::string& cause) {
   device_.stopAll();  // at once, before even the latch's short lock
-  latch(SafetyFault::emergency_stop, cause);
+  latch(StopCause::emergency_stop, cause);
 }
 
 void SafetyLayer::stopAll() {
@@ -157,7 +119,7 @@ void SafetyLayer::stopAll() {
 void SafetyLayer::reset() {
   {
     const std::lock_guard lock(detail_mutex_);
-    fault_.store(SafetyFault::none, std::memory_order_release);
+    fault_.store(StopCause::none, std::memory_order_release);
     fault_detail_.clear();
     latched_at_ns_.store(0, std::memory_order_release);
   }
@@ -168,7 +130,7 @@ void SafetyLayer::reset() {
   stall_since_s_.reset();
 }
 
-SafetyFault SafetyLayer::watchdog(double now, bool stimulating) {
+StopCause SafetyLayer::watchdog(double now, bool stimulating) {
   const std::optional<session::CrankReading> reading = sensor_.latest();
   // no reading yet: its age counts from when the layer was armed
   const double age = reading ? now - reading->time_s : now - armed_s_;
@@ -177,16 +139,16 @@ SafetyFault SafetyLayer::watchdog(double now, bool stimulating) {
       !reading || (reading->time_s <= now + kTimeEps_s && std::isfinite(reading->cadence_rpm) &&
                    std::isfinite(reading->crank_angle_deg));
   if (!usable || !(age <= limits_.stale_sensor_timeout_s + kTimeEps_s)) {
-    return SafetyFault::stale_crank_data;
+    return StopCause::stale_crank_data;
   }
   const double cadence_rpm = reading ? std::abs(reading->cadence_rpm) : 0.0;
   if (stimulating && cadence_rpm < limits_.stall_cadence_rpm) {
     if (!stall_since_s_ || *stall_since_s_ > now) stall_since_s_ = now;
-    if (now - *stall_since_s_ > limits_.stall_time_s) return SafetyFault::crank_stall;
+    if (now - *stall_since_s_ > limits_.stall_time_s) return StopCause::crank_stall;
   } else {
     stall_since_s_.reset();
   }
-  return SafetyFault::none;
+  return StopCause::none;
 }
 
 session::StimulationCommand SafetyLayer::clamp(const session::StimulationCommand& command,
@@ -225,7 +187,7 @@ bool SafetyLayer::send(const session::StimulationCommand& command) {
     last_forward_s_ = now;
   }
   const session::StimulationCommand safe = clamp(command, now);
-  if (const SafetyFault f = watchdog(now, stimulates(safe)); f != SafetyFault::none) {
+  if (const StopCause f = watchdog(now, stimulates(safe)); f != StopCause::none) {
     latch(f);
     last_sent_.channels = {};
     controllerAlive(false);
@@ -237,7 +199,7 @@ bool SafetyLayer::send(const session::StimulationCommand& command) {
     return false;
   }
   if (!device_.apply(safe)) {
-    latch(SafetyFault::lost_device);
+    latch(StopCause::lost_device);
     last_sent_.channels = {};
     controllerAlive(false);
     return false;
@@ -260,8 +222,8 @@ bool SafetyLayer::check() {
     stopDevice();
     return false;
   }
-  const SafetyFault f = watchdog(clock_.now_s(), stimulates(last_sent_));
-  if (f == SafetyFault::none) {
+  const StopCause f = watchdog(clock_.now_s(), stimulates(last_sent_));
+  if (f == StopCause::none) {
     // a controller that checks is alive: the device goes on applying last_sent_
     controllerAlive(stimulates(last_sent_));
     return true;

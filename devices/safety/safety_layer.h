@@ -6,6 +6,16 @@
 // It stops the device and latches on an emergency stop, stale crank data, a stalled crank,
 // a device that refuses commands or reports a fault, or (with startWatchdog) a controller
 // that stops sending; only an explicit reset() clears the latch.
+// The latched fault is the engine's session::StopCause (its toString is the text of the
+// stop reason). The layer latches only these six causes:
+//   emergency_stop    emergencyStop(), or the device reporting kDeviceEmergencyStop
+//   stale_crank_data  no usable crank reading within limits.stale_sensor_timeout_s
+//   crank_stall       stimulating below limits.stall_cadence_rpm for limits.stall_time_s
+//   lost_device       the device refused a command (apply() false)
+//   device_fault      the device reported a fault of its own (deviceFault())
+//   controller_lapse  startWatchdog's watchdog: no command for longer than its timeout
+// It never latches refused or cancelled: the session runner sets those (a stimulator that
+// refused without a cause, a cancellation with no safety stop in force).
 //
 // Threads: send(), check(), reset(), startWatchdog() and lastSent() on the session thread;
 // emergencyStop() and fault() from any thread (lock-free); stopReason() from any thread
@@ -22,22 +32,9 @@
 #include "safety/safety_limits.h"
 #include "safety/stimulator_device.h"
 #include "session/rig_ports.h"
+#include "session/stop_cause.h"
 
 namespace fes::devices {
-
-enum class SafetyFault {
-  none,
-  emergency_stop,
-  stale_crank_data,
-  crank_stall,
-  lost_device,
-  device_fault,      // the device reported one by itself (deviceFault())
-  controller_lapse,  // the watchdog: no command for longer than its timeout
-};
-// "" for none, else e.g. "stale crank data"
-const char* toString(SafetyFault fault);
-// The engine's cause for the fault (the stimulator port's stopCause()).
-session::StopCause stopCauseOf(SafetyFault fault);
 
 class SafetyLayer final : public session::Stimulator {
  public:
@@ -84,16 +81,17 @@ class SafetyLayer final : public session::Stimulator {
   // the running watchdog, or null
   const CommandLapseWatchdog* watchdog() const { return lapse_watchdog_.get(); }
 
-  SafetyFault fault() const { return fault_.load(std::memory_order_acquire); }
+  // none while accepting commands, else the latched cause (one of the six above)
+  session::StopCause fault() const { return fault_.load(std::memory_order_acquire); }
   // Any thread: when the latch in force stopped the device (steady clock, right after the
   // device's stop returned); nothing while not latched. For measuring fault-to-off times.
   std::optional<std::chrono::steady_clock::time_point> latchedAt() const;
-  bool latched() const { return fault() != SafetyFault::none; }
+  bool latched() const { return fault() != session::StopCause::none; }
   // Stimulator port: the latch's reason ("" while accepting commands), with the device's
   // or watchdog's text for those faults ("device fault: electrode off").
   std::string stopReason() const override;
-  // Stimulator port: the latch's fault as the engine's cause (none while accepting).
-  session::StopCause stopCause() const override { return stopCauseOf(fault()); }
+  // Stimulator port: the latched fault (none while accepting).
+  session::StopCause stopCause() const override { return fault(); }
   // The command last forwarded to the device (all zero after any stop).
   const session::StimulationCommand& lastSent() const { return last_sent_; }
   // Stimulator port: lastSent(), what the device applies now (session thread).
@@ -104,21 +102,22 @@ class SafetyLayer final : public session::Stimulator {
   SafetyLayer(StimulatorDevice& device, session::CrankSensor& sensor,
               const session::SessionClock& clock, const SafetyLimits& limits);
   // stops the device first, then records the reason (the first one wins)
-  void latch(SafetyFault reason, const std::string& detail = {});
+  void latch(session::StopCause reason, const std::string& detail = {});
   // the device's own fault, latched; true when there is one
   bool deviceFaulted();
   // tells the watchdog (if any) that the controller is alive
   void controllerAlive(bool stimulating);
   void stopDevice();
   // stale / stall rule at `now` for a device that is (about to be) stimulating or not
-  SafetyFault watchdog(double now_s, bool stimulating);
+  // (stale_crank_data, crank_stall or none)
+  session::StopCause watchdog(double now_s, bool stimulating);
   session::StimulationCommand clamp(const session::StimulationCommand& command, double now_s) const;
 
   StimulatorDevice& device_;
   session::CrankSensor& sensor_;
   const session::SessionClock& clock_;
   SafetyLimits limits_;
-  std::atomic<SafetyFault> fault_{SafetyFault::none};
+  std::atomic<session::StopCause> fault_{session::StopCause::none};
   std::atomic<bool> stopped_{false};  // stopAll() since the last send: ramp from zero
   session::StimulationCommand last_sent_{};
   double last_forward_s_ = 0.0;  // ramp time base

@@ -49,9 +49,9 @@ bool VirtualRig::clearSafetyStop() {
   // a pressed emergency stop is the user's to clear, never the method's, a lost device
   // stays lost and a device's own fault (an electrode off) needs a person; a stall, a
   // stale sensor or a controller lapse ends only that session
-  const SafetyFault fault = safety_->fault();
-  if (fault == SafetyFault::emergency_stop || fault == SafetyFault::lost_device ||
-      fault == SafetyFault::device_fault) {
+  const session::StopCause fault = safety_->fault();
+  if (fault == session::StopCause::emergency_stop || fault == session::StopCause::lost_device ||
+      fault == session::StopCause::device_fault) {
     return false;
   }
   safety_->reset();

@@ -217,7 +217,7 @@ TEST_F(DdsBikeSim, AStalledCrankStreamStopsStimulationThroughTheSafetyLayer) {
       },
       milliseconds{4000});
   const double latched_s = rig->clock().now_s();
-  ASSERT_EQ(rig->safety().fault(), devices::SafetyFault::stale_crank_data)
+  ASSERT_EQ(rig->safety().fault(), session::StopCause::stale_crank_data)
       << rig->safety().stopReason();
   EXPECT_TRUE(bike_stimulated) << "the bike applied the commands before the stall";
   ASSERT_TRUE(waitFor([&] { return !bikeStimulates(rig->stimulator()); }, milliseconds{1000}));
@@ -316,7 +316,7 @@ TEST_F(DdsBikeSim, AnEmergencyStopOnTheBusTurnsStimulationOff) {
       "controller's layer latched within %.1f ms\n",
       off_ms, latched_ms);
   EXPECT_TRUE(latched);
-  EXPECT_EQ(rig->safety().fault(), devices::SafetyFault::emergency_stop);
+  EXPECT_EQ(rig->safety().fault(), session::StopCause::emergency_stop);
   EXPECT_FALSE(rig->clearSafetyStop()) << "an e-stop is the user's to clear";
   EXPECT_LT(off_ms, 500.0);
   // the bike's latch holds against commands, until a start

@@ -25,10 +25,10 @@
 
 namespace {
 
-using fes::devices::SafetyFault;
 using fes::devices::SafetyLayer;
 using fes::devices::SafetyLimits;
 namespace session = fes::session;
+using session::StopCause;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kUpdate_s = 0.025;
@@ -284,7 +284,7 @@ TEST(SafetyLayer, EmergencyStopIsImmediateAndLatches) {
     // zero at the same instant of session time
     ASSERT_EQ(bench.device->stop_clock_s, now);
     ASSERT_EQ(bench.device->state().channels, session::StimulationCommand{}.channels);
-    ASSERT_EQ(bench.layer->fault(), SafetyFault::emergency_stop);
+    ASSERT_EQ(bench.layer->fault(), StopCause::emergency_stop);
     // latched: nothing reaches the device until reset
     const long sends = bench.device->sends;
     bench.advance(kUpdate_s);
@@ -294,7 +294,7 @@ TEST(SafetyLayer, EmergencyStopIsImmediateAndLatches) {
     ASSERT_EQ(bench.layer->stopReason(), "emergency stop");
     ASSERT_EQ(bench.layer->stopCause(), session::StopCause::emergency_stop);
     bench.layer->reset();
-    ASSERT_EQ(bench.layer->fault(), SafetyFault::none);
+    ASSERT_EQ(bench.layer->fault(), StopCause::none);
   }
   std::sort(latency_us.begin(), latency_us.end());
   std::printf(
@@ -345,7 +345,7 @@ TEST(SafetyLayer, StaleOrMissingCrankDataStops) {
     EXPECT_TRUE(bench.layer->send(uniform(10.0)));
     bench.clock.waitUntil(0.11);
     EXPECT_FALSE(bench.layer->send(uniform(10.0)));
-    EXPECT_EQ(bench.layer->fault(), SafetyFault::stale_crank_data);
+    EXPECT_EQ(bench.layer->fault(), StopCause::stale_crank_data);
   }
   {
     Bench bench;
@@ -364,7 +364,7 @@ TEST(SafetyLayer, StaleOrMissingCrankDataStops) {
     Bench bench;
     bench.sensor.reading = bad;
     EXPECT_FALSE(bench.layer->send(uniform(10.0)));
-    EXPECT_EQ(bench.layer->fault(), SafetyFault::stale_crank_data);
+    EXPECT_EQ(bench.layer->fault(), StopCause::stale_crank_data);
   }
 }
 
@@ -385,7 +385,7 @@ TEST(SafetyLayer, StallRuleTripsAfterFourSecondsOfStimulatingAStillCrank) {
   }
   std::printf("stall: tripped %.3f s after stimulation of a still crank began\n",
               tripped_at - start);
-  EXPECT_EQ(bench.layer->fault(), SafetyFault::crank_stall);
+  EXPECT_EQ(bench.layer->fault(), StopCause::crank_stall);
   EXPECT_EQ(bench.layer->stopCause(), session::StopCause::crank_stall);
   EXPECT_GT(tripped_at - start, 4.0);
   EXPECT_LE(tripped_at - start, 4.0 + kUpdate_s + 1e-9);
@@ -406,7 +406,7 @@ TEST(SafetyLayer, LostDeviceStopsAndLatches) {
   bench.device->accept = false;
   bench.advance(kUpdate_s);
   EXPECT_FALSE(bench.layer->send(uniform(20.0)));
-  EXPECT_EQ(bench.layer->fault(), SafetyFault::lost_device);
+  EXPECT_EQ(bench.layer->fault(), StopCause::lost_device);
   EXPECT_EQ(bench.layer->stopCause(), session::StopCause::lost_device);
   EXPECT_TRUE(bench.device->last_event_was_stop);
   bench.device->accept = true;  // the device is back, but the latch holds
@@ -470,7 +470,7 @@ TEST(SafetyLayer, DeviceFaultStopsAndLatchesWithItsText) {
   bench.advance(kUpdate_s);
   EXPECT_FALSE(bench.layer->send(uniform(40.0)));
   EXPECT_EQ(bench.device->sends, sends);  // polled before forwarding
-  EXPECT_EQ(bench.layer->fault(), SafetyFault::device_fault);
+  EXPECT_EQ(bench.layer->fault(), StopCause::device_fault);
   EXPECT_EQ(bench.layer->stopReason(), "device fault: electrode off (channel 1)");
   EXPECT_EQ(bench.layer->stopCause(), session::StopCause::device_fault);
   EXPECT_TRUE(bench.device->last_event_was_stop);
@@ -494,23 +494,10 @@ TEST(SafetyLayer, DeviceFaultStopsAndLatchesWithItsText) {
   ASSERT_TRUE(bench.layer->send(uniform(40.0)));
   bench.device->fault = fes::devices::kDeviceEmergencyStop;
   EXPECT_FALSE(bench.layer->check());
-  EXPECT_EQ(bench.layer->fault(), SafetyFault::emergency_stop);
+  EXPECT_EQ(bench.layer->fault(), StopCause::emergency_stop);
   EXPECT_EQ(bench.layer->stopReason(), "emergency stop: reported by the stimulator");
   EXPECT_EQ(bench.layer->stopCause(), session::StopCause::emergency_stop);
   EXPECT_TRUE(bench.device->last_event_was_stop);
-}
-
-// The port's typed cause, which the method decides on (pipeline::stopDecision): one per
-// fault, the same kind of stop (the text may change, the cause may not).
-TEST(SafetyLayer, EachFaultIsReportedAsTheEnginesStopCause) {
-  using session::StopCause;
-  EXPECT_EQ(stopCauseOf(SafetyFault::none), StopCause::none);
-  EXPECT_EQ(stopCauseOf(SafetyFault::emergency_stop), StopCause::emergency_stop);
-  EXPECT_EQ(stopCauseOf(SafetyFault::stale_crank_data), StopCause::stale_crank_data);
-  EXPECT_EQ(stopCauseOf(SafetyFault::crank_stall), StopCause::crank_stall);
-  EXPECT_EQ(stopCauseOf(SafetyFault::lost_device), StopCause::lost_device);
-  EXPECT_EQ(stopCauseOf(SafetyFault::device_fault), StopCause::device_fault);
-  EXPECT_EQ(stopCauseOf(SafetyFault::controller_lapse), StopCause::controller_lapse);
 }
 
 TEST(SafetyLimits, FromTheRidersSettings) {
@@ -647,7 +634,7 @@ TEST(SafetyLayerWithVirtualCyclist, StaleSensorStopsWithinTimeoutPlusOneUpdate) 
       std::printf("%-8s stale from %.4f s: stopped at %.4f s (+%.1f ms; data %.1f ms old)\n",
                   truth.name.c_str(), inject_s, r.stopped_at_s, 1e3 * latency,
                   1e3 * (r.stopped_at_s - r.last_reading_s));
-      EXPECT_EQ(rig.layer->fault(), SafetyFault::stale_crank_data);
+      EXPECT_EQ(rig.layer->fault(), StopCause::stale_crank_data);
       EXPECT_GT(latency, 0.0);
       EXPECT_LE(latency, 0.125 + 1e-9);
       // not before the data really was older than the timeout
@@ -692,7 +679,7 @@ TEST(SafetyLayerWithVirtualCyclist, StallAndLostDevice) {
     const SafeRide r = ride(rig, pattern, 12.0);
     std::printf("crank jammed at 3 s: stopped at %.3f s (%s)\n", r.stopped_at_s,
                 rig.layer->stopReason().c_str());
-    EXPECT_EQ(rig.layer->fault(), SafetyFault::crank_stall);
+    EXPECT_EQ(rig.layer->fault(), StopCause::crank_stall);
     EXPECT_GT(r.stopped_at_s, 3.0 + 4.0);
     EXPECT_LT(r.stopped_at_s, 3.0 + 4.0 + 0.3);
   }
@@ -702,7 +689,7 @@ TEST(SafetyLayerWithVirtualCyclist, StallAndLostDevice) {
     const SafeRide r = ride(rig, pattern, 5.0);
     std::printf("link lost at 2 s: stopped at %.3f s (%s)\n", r.stopped_at_s,
                 rig.layer->stopReason().c_str());
-    EXPECT_EQ(rig.layer->fault(), SafetyFault::lost_device);
+    EXPECT_EQ(rig.layer->fault(), StopCause::lost_device);
     EXPECT_NEAR(r.stopped_at_s, 2.0, kUpdate_s);
     rig.rider->clearFailures();  // the link is back; the latch still holds
     EXPECT_FALSE(rig.layer->send(session::commandFor({}, {1, 0, 0}, {})));
@@ -738,7 +725,7 @@ TEST(SafetyLayerWithVirtualCyclist, NormalStartsDoNotTripAndTheRampBarelyChanges
   const SafeRide r = ride(stuck, pattern, 10.0);
   std::printf("weak from 100.0 deg without a push: never reaches 2 RPM, stopped at %.3f s (%s)\n",
               r.stopped_at_s, stuck.layer->stopReason().c_str());
-  EXPECT_EQ(stuck.layer->fault(), SafetyFault::crank_stall);
+  EXPECT_EQ(stuck.layer->fault(), StopCause::crank_stall);
   // 4 s after the first stimulation (a backward rock above 2 RPM restarts the timer)
   EXPECT_GT(r.stopped_at_s, 4.0);
   EXPECT_LT(r.stopped_at_s, 5.0);

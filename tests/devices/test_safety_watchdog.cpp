@@ -23,10 +23,10 @@
 namespace {
 
 using fes::devices::CommandLapseWatchdog;
-using fes::devices::SafetyFault;
 using fes::devices::SafetyLayer;
 using fes::devices::StimulatorDevice;
 namespace session = fes::session;
+using session::StopCause;
 using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
@@ -291,7 +291,7 @@ TEST(SafetyLayerWatchdog, AFrozenSessionLoopIsStoppedAndTheLapseRecorded) {
   double froze_at_s = -1.0;
   const auto rec = rig.ride(1.5, 0.7, milliseconds(400), &froze_at, &froze_at_s);
   ASSERT_TRUE(rig.layer->watchdog()->tripped());
-  EXPECT_EQ(rig.layer->fault(), SafetyFault::controller_lapse);
+  EXPECT_EQ(rig.layer->fault(), StopCause::controller_lapse);
   EXPECT_GT(rig.device->stops(), stops_before);
   // the session ends at its next send, with the cause recorded
   EXPECT_TRUE(rec.stopped_by_safety);
@@ -315,7 +315,7 @@ TEST(SafetyLayerWatchdog, AFrozenSessionLoopIsStoppedAndTheLapseRecorded) {
   // reset rearms: the next session rides, and a second freeze trips again
   const auto again = rig.ride(1.0, 0.3, milliseconds(300), &froze_at, &froze_at_s);
   EXPECT_TRUE(again.stopped_by_safety);
-  EXPECT_EQ(rig.layer->fault(), SafetyFault::controller_lapse);
+  EXPECT_EQ(rig.layer->fault(), StopCause::controller_lapse);
   EXPECT_NEAR(again.samples.back().time_s, froze_at_s + 0.025, 1e-9);
 }
 

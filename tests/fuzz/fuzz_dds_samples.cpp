@@ -213,7 +213,7 @@ void crankState(const uint8_t* data, size_t size) {
   Layer l({kSendTime_s, state.crank_angle_deg(), state.cadence_rpm()}, "");
   const bool sent = l.send(quadriceps());
   if (!std::isfinite(state.crank_angle_deg()) || !std::isfinite(state.cadence_rpm())) {
-    check(!sent && l.layer->fault() == fes::devices::SafetyFault::stale_crank_data,
+    check(!sent && l.layer->fault() == session::StopCause::stale_crank_data,
           "a non-finite crank reading stops stimulation as stale crank data");
     check(l.device.stimulating_commands.load() == 0, "nothing stimulates on a non-finite reading");
   }
@@ -261,7 +261,7 @@ void sessionControl(const uint8_t* data, size_t size) {
   if (control.kind() == msg::SESSION_EMERGENCY_STOP) l.layer->emergencyStop();
   const bool sent = l.send(quadriceps());
   if (control.kind() == msg::SESSION_EMERGENCY_STOP) {
-    check(!sent && l.layer->fault() == fes::devices::SafetyFault::emergency_stop,
+    check(!sent && l.layer->fault() == session::StopCause::emergency_stop,
           "an emergency stop on the bus latches the layer");
   }
 }

@@ -70,7 +70,7 @@ double TestEstop::pressAndMeasure(Qt::Key k) {
 
 void TestEstop::assertStopped() {
   WizardRig& rig = *w_->state().rig();
-  QCOMPARE(rig.safety().fault(), devices::SafetyFault::emergency_stop);
+  QCOMPARE(rig.safety().fault(), session::StopCause::emergency_stop);
   for (const auto& c : rig.safety().lastSent().channels) {
     QCOMPARE(c.current_mA, 0.0);
   }

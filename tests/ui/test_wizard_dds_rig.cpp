@@ -331,7 +331,7 @@ void TestWizardDdsRig::emergencyStopDuringStimulation() {
   QVERIFY(layer_ms >= 0.0 && layer_ms < 1000.0);
   QVERIFY(bike_ms < 3000.0);
   QVERIFY(waitIdle(*w_, 10000));
-  QCOMPARE(rig.safety().fault(), devices::SafetyFault::emergency_stop);
+  QCOMPARE(rig.safety().fault(), session::StopCause::emergency_stop);
   for (const auto& c : rig.safety().lastSent().channels) QCOMPARE(c.current_mA, 0.0);
   QCOMPARE(bikeAppliedMax_mA(rig), 0.0);
   QCOMPARE(w_->state().result().sessions.size(), kept_);     // the stopped one not kept

@@ -367,7 +367,7 @@ void WizardState::emergencyStop() {
 }
 
 bool WizardState::emergencyStopLatched() const {
-  return rig_ && rig_->safety().fault() == devices::SafetyFault::emergency_stop;
+  return rig_ && rig_->safety().fault() == session::StopCause::emergency_stop;
 }
 
 void WizardState::releaseEmergencyStop() {
