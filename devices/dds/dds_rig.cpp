@@ -212,15 +212,15 @@ void DdsRig::prepareSession(double start_crank_deg) {
 }
 
 bool DdsRig::clearSafetyStop() {
+  using session::StopCause;
   // a pressed emergency stop is the user's to clear, a lost device stays lost, and a
   // device that still reports a fault of its own (electrode, not responding) stays stopped
-  const session::StopCause fault = safety_->fault();
-  if (fault == session::StopCause::emergency_stop || fault == session::StopCause::lost_device)
-    return false;
+  const StopCause fault = safety_->fault();
+  if (fault == StopCause::emergency_stop || fault == StopCause::lost_device) return false;
   // stale crank data clears only when the stream is back: fresh samples and a responding
   // stimulator within kStreamBack (a starved moment on a loaded machine), not a frozen,
   // late or dead bike, which would stop every later session at its start
-  if (fault == session::StopCause::stale_crank_data) {
+  if (fault == StopCause::stale_crank_data) {
     const auto back = [this] {
       const auto reading = sensor_->latest();
       const double fresh_s = std::chrono::duration<double>(kCrankDeadline).count();
@@ -233,7 +233,7 @@ bool DdsRig::clearSafetyStop() {
       std::this_thread::sleep_for(kPoll);
     }
   }
-  if (fault == session::StopCause::device_fault) {
+  if (fault == StopCause::device_fault) {
     const std::string device = stimulator_->deviceFault();
     if (device == "emergency stop" || device == "stimulator not responding" ||
         device == "electrode fault" || device == "stimulator connection fault") {

@@ -46,12 +46,13 @@ void VirtualRig::prepareSession(double start_crank_deg) {
 }
 
 bool VirtualRig::clearSafetyStop() {
+  using session::StopCause;
   // a pressed emergency stop is the user's to clear, never the method's, a lost device
   // stays lost and a device's own fault (an electrode off) needs a person; a stall, a
   // stale sensor or a controller lapse ends only that session
-  const session::StopCause fault = safety_->fault();
-  if (fault == session::StopCause::emergency_stop || fault == session::StopCause::lost_device ||
-      fault == session::StopCause::device_fault) {
+  const StopCause fault = safety_->fault();
+  if (fault == StopCause::emergency_stop || fault == StopCause::lost_device ||
+      fault == StopCause::device_fault) {
     return false;
   }
   safety_->reset();
