@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/parallel.h"
+#include "search/compass_search.h"
 
 namespace fes {
 
@@ -30,16 +31,10 @@ constexpr int kGluteSweep = 12;        // gluteus maximus centres tried per loca
 constexpr int kFinalCandidates = 3;    // optima re-scored with the final protocol
 constexpr int kMinStep = 2;            // deg; the compass search stops below this step
 
-// One candidate: per muscle (quadriceps, hamstrings, gluteus maximus) the whole-degree ON
-// angle in [0, 360) and the width in whole degrees (0: the muscle is not stimulated).
-struct Point {
-  std::array<int, kMaxMuscles> on{};
-  std::array<int, kMaxMuscles> width{};
-  bool operator==(const Point&) const = default;
-  auto operator<=>(const Point&) const = default;
-};
-
-int wrap360(int deg) { return ((deg % 360) + 360) % 360; }
+// A candidate (EdgePoint, compass_search.h): per searched muscle (quadriceps, hamstrings,
+// gluteus maximus) the whole-degree ON angle in [0, 360) and the width in whole degrees
+// (0: the muscle is not stimulated, the gluteus maximus in stage 1 of a three-muscle search).
+using Point = EdgePoint;
 
 // Circular distance of two angles, deg in [0, 180].
 int circularDistance(int a, int b) {
@@ -187,7 +182,11 @@ class Search {
     return std::all_of(p.width.begin(), p.width.begin() + muscles(), [](int w) { return w > 0; });
   }
 
-  int clampWidth(int w) const { return std::clamp(w, min_width_, max_width_); }
+  // every searched muscle without a window, to be given its ON angle and width
+  Point unstimulated() const {
+    return {std::vector<int>(static_cast<std::size_t>(muscles()), 0),
+            std::vector<int>(static_cast<std::size_t>(muscles()), 0)};
+  }
 
   // Stage 1: quadriceps and hamstrings window centres on a shifted rank-1 lattice, middle
   // widths; the gluteus maximus (three muscles) is left out until stage 2.
@@ -202,7 +201,7 @@ class Search {
       const double v = static_cast<double>((static_cast<long long>(k) * g) % n) / n;
       const std::array<int, 2> centre{static_cast<int>(std::lround(360.0 * u)) + shift_[0],
                                       static_cast<int>(std::lround(360.0 * v)) + shift_[1]};
-      Point p;
+      Point p = unstimulated();
       for (int i = 0; i < 2; ++i) {
         p.on[i] = wrap360(centre[i] - mid_width_ / 2);
         p.width[i] = mid_width_;
@@ -279,74 +278,26 @@ class Search {
     }
   }
 
-  // Poll set around x with step s: each window's ON and OFF edge +-s (moves that leave the
-  // width range are dropped) and all windows rotated together +-s (4n + 2 points); after a
-  // successful poll also twice the last move from x (extrapolation).
-  std::vector<Point> poll(const Point& x, int s, const Point* previous) const {
-    std::vector<Point> out;
-    auto add = [&](const Point& p) {
-      if (p != x && std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
-    };
-    auto feasible = [&](int w) { return w >= min_width_ && w <= max_width_; };
-    for (int i = 0; i < muscles(); ++i) {
-      for (const int sign : {1, -1}) {
-        Point p = x;  // ON edge
-        p.on[i] = wrap360(x.on[i] + sign * s);
-        p.width[i] = x.width[i] - sign * s;
-        if (feasible(p.width[i])) add(p);
-      }
-      for (const int sign : {1, -1}) {
-        Point p = x;  // OFF edge
-        p.width[i] = x.width[i] + sign * s;
-        if (feasible(p.width[i])) add(p);
-      }
-    }
-    for (const int sign : {1, -1}) {
-      Point p = x;
-      for (int i = 0; i < muscles(); ++i) p.on[i] = wrap360(x.on[i] + sign * s);
-      add(p);
-    }
-    if (previous != nullptr) {
-      Point p = x;
-      for (int i = 0; i < muscles(); ++i) {
-        int d = wrap360(x.on[i] - previous->on[i]);
-        if (d > 180) d -= 360;
-        p.on[i] = wrap360(x.on[i] + 2 * d);
-        p.width[i] = clampWidth(x.width[i] + 2 * (x.width[i] - previous->width[i]));
-      }
-      add(p);
-    }
-    return out;
-  }
-
-  // Stage 3: best-of-poll compass search; the step halves after a poll without
-  // improvement, from a power of two near half the lattice spacing down to kMinStep.
+  // Stage 3: best-of-poll compass search (compass_search.h) on every window's ON and OFF
+  // edge and a rotation of the whole pattern, with extrapolation after a success; the step
+  // halves after a poll without improvement, from a power of two near half the lattice
+  // spacing down to kMinStep.
   void compassSearch(Point& x, double& value) {
     int step = kMinStep;
     while (2 * step <= std::max(kMinStep, static_cast<int>(0.5 * spacing_deg_))) step *= 2;
-    step = std::min(step, 32);
-    Point previous{};
-    bool moved = false;
-    while (step >= kMinStep && !evaluator_.stopped()) {
-      const std::vector<Point> candidates = poll(x, step, moved ? &previous : nullptr);
-      const std::vector<double> v = evaluator_.evaluate(candidates);
-      int best = -1;
-      for (std::size_t j = 0; j < candidates.size(); ++j) {
-        if (!std::isnan(v[j]) && v[j] > value + kImprovement &&
-            (best < 0 || v[j] > v[static_cast<std::size_t>(best)])) {
-          best = static_cast<int>(j);
-        }
-      }
-      if (best >= 0) {
-        previous = x;
-        x = candidates[static_cast<std::size_t>(best)];
-        value = v[static_cast<std::size_t>(best)];
-        moved = true;
-      } else {
-        step /= 2;
-        moved = false;
-      }
-    }
+    CompassOptions compass;
+    compass.first_step_deg = std::min(step, 32);
+    compass.last_step_deg = kMinStep;
+    compass.min_improvement = kImprovement;
+    compass.poll.min_width_deg = min_width_;
+    compass.poll.max_width_deg = max_width_;
+    compass.poll.extrapolate = true;
+    compass.poll.order = PollOrder::kLaterFirstEdgeByEdge;
+    const CompassResult r = fes::compassSearch(
+        x, value, [&](const std::vector<Point>& poll) { return evaluator_.evaluate(poll); },
+        [&] { return evaluator_.stopped(); }, compass);
+    x = r.best;
+    value = r.value;
   }
 
   // The best kFinalCandidates distinct search-protocol optima (with the best point seen,

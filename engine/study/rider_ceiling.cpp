@@ -5,19 +5,15 @@
 #include <map>
 #include <utility>
 
+#include "search/compass_search.h"
 #include "study/sim_to_real.h"
 
 namespace fes::study {
 namespace {
 
-int wrap360(int deg) { return ((deg % 360) + 360) % 360; }
-
-// The searched edges of a pattern: per right-leg window its ON angle and width (whole
-// degrees); intensity and ramp stay those of the pattern the search started from.
-struct Edges {
-  std::vector<int> on, width;
-  auto operator<=>(const Edges&) const = default;
-};
+// The searched edges of a pattern (compass_search.h): per right-leg window its ON angle and
+// width (whole degrees); intensity and ramp stay those of the pattern the search started from.
+using Edges = EdgePoint;
 
 Edges edgesOf(const Pattern& p) {
   Edges e;
@@ -50,6 +46,7 @@ Result<RiderCeiling> searchRiderCeiling(session::SessionRig& rig,
   if (starts.empty() || start_deg.empty()) {
     return Error{"ceiling search: needs a start pattern and a start angle"};
   }
+  if (options.last_step_deg < 1) return Error{"ceiling search: the last step must be >= 1 deg"};
   const Pattern* base = &starts.front();
   const int min_width = static_cast<int>(std::ceil(options.min_width_deg));
   const int max_width = static_cast<int>(std::floor(options.max_width_deg));
@@ -93,48 +90,30 @@ Result<RiderCeiling> searchRiderCeiling(session::SessionRig& rig,
   base = best_start;
   best = edgesOf(*base);
   scored[best] = best_rpm;
-  const size_t n = base->muscles.size();
-  for (int step = options.first_step_deg; step >= options.last_step_deg;) {
-    std::vector<Edges> poll;
-    for (size_t i = 0; i < n; ++i) {
-      for (const int d : {-step, step}) {
-        if (options.same_widths) {  // the window moves as a whole
-          Edges moved = best;
-          moved.on[i] = wrap360(moved.on[i] + d);
-          poll.push_back(moved);
-          continue;
-        }
-        Edges on = best;  // the ON edge moves, OFF stays
-        on.on[i] = wrap360(on.on[i] + d);
-        on.width[i] -= d;
-        Edges off = best;  // the OFF edge moves
-        off.width[i] += d;
-        for (Edges* c : {&on, &off}) {
-          if (c->width[i] >= min_width && c->width[i] <= max_width) poll.push_back(*c);
-        }
-      }
-    }
-    for (const int d : {-step, step}) {  // every window together, earlier or later
-      Edges all = best;
-      for (int& on : all.on) on = wrap360(on + d);
-      poll.push_back(all);
-    }
-    int taken = -1;
-    double taken_rpm = best_rpm + options.min_improvement_rpm;
+  // a poll is ridden in order up to its first candidate without a score (budget spent, a
+  // ride failed): the rest of it stays unscored (NaN), as the search may not take it
+  auto scorePoll = [&](const std::vector<Edges>& poll) {
+    std::vector<double> v(poll.size(), std::nan(""));
     for (size_t k = 0; k < poll.size(); ++k) {
-      const double v = score(poll[k]);
-      if (std::isnan(v)) break;
-      if (v > taken_rpm) taken = static_cast<int>(k), taken_rpm = v;
+      v[k] = score(poll[k]);
+      if (std::isnan(v[k])) break;
     }
-    if (!failure.empty()) return Error{"ceiling search: " + failure};
-    if (taken >= 0) {
-      best = poll[static_cast<size_t>(taken)];
-      best_rpm = taken_rpm;
-    } else {
-      step /= 2;
-    }
-    if (out.evaluations >= options.max_evaluations) break;
-  }
+    return v;
+  };
+  CompassOptions compass;
+  compass.first_step_deg = options.first_step_deg;
+  compass.last_step_deg = options.last_step_deg;
+  compass.min_improvement = options.min_improvement_rpm;
+  compass.poll.min_width_deg = min_width;
+  compass.poll.max_width_deg = max_width;
+  compass.poll.same_widths = options.same_widths;
+  compass.poll.order = PollOrder::kEarlierFirstBothEdges;
+  const CompassResult r = compassSearch(
+      best, best_rpm, scorePoll,
+      [&] { return out.evaluations >= options.max_evaluations || !failure.empty(); }, compass);
+  if (!failure.empty()) return Error{"ceiling search: " + failure};
+  best = r.best;
+  best_rpm = r.value;
   out.pattern = patternOf(*base, best);
   out.pattern.name = "ceiling";
   out.search_rpm = best_rpm;

@@ -1,12 +1,12 @@
 #pragma once
 // How much faster could this rider ride at all? The sim-to-real study's yardstick for the
-// fine-tuning (CQL.md, "The ceiling"): a compass search of the pattern's ON/OFF angles on
-// the rider itself, scored by the study's own evaluation (30-s rides after the rest from
-// each evaluation start angle, a start failure counting 0 RPM). It rides the rider a
-// hundred times and more, which no person would sit through, so it is a bound for what
-// ten 10-s sessions can find, never a step of the product. It starts from the patterns
-// the method already has, so it measures the gain within reach of adapting them, not a
-// different way of cycling.
+// fine-tuning (CQL.md, "The ceiling"): a compass search (search/compass_search.h) of the
+// pattern's ON/OFF angles on the rider itself, scored by the study's own evaluation (30-s
+// rides after the rest from each evaluation start angle, a start failure counting 0 RPM).
+// It rides the rider a hundred times and more, which no person would sit through, so it is
+// a bound for what ten 10-s sessions can find, never a step of the product. It starts from
+// the patterns the method already has, so it measures the gain within reach of adapting
+// them, not a different way of cycling.
 #include <vector>
 
 #include "core/result.h"
