@@ -77,13 +77,17 @@ Result<RiderCeiling> searchRiderCeiling(session::SessionRig& rig,
     return scored[e] = cyclingMean(rpm);
   };
 
-  // each start as it is (its own intensities); the best one is the search's base
+  // each start with its edges to the whole degree (and its own intensities), as the search
+  // rides its candidates, so that search_rpm is always the score of the reported pattern;
+  // the best one is the search's base
   Edges best;
   double best_rpm = -1.0;
   const Pattern* best_start = base;
   for (const Pattern& s : starts) {
     std::vector<double> rpm;
-    if (!rideFromEachStart(s, &rpm)) return Error{"ceiling search: " + failure};
+    if (!rideFromEachStart(patternOf(s, edgesOf(s)), &rpm)) {
+      return Error{"ceiling search: " + failure};
+    }
     ++out.evaluations;
     if (const double v = cyclingMean(rpm); v > best_rpm) best_start = &s, best_rpm = v;
   }

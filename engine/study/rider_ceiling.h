@@ -41,7 +41,10 @@ struct RiderCeiling {
 
 // Searches from each of `starts` (in order; the best-scoring one is the first centre) on
 // `rig` with `method`'s evaluation (rest, length, stimulation) from each of `start_deg`.
-// Errors: no start pattern, no start angle, an evaluation the safety layer ends.
+// Each start is scored with its edges to the whole degree (and its legs linked), as the
+// search rides it, so `search_rpm` is the score of `pattern` also when the search never
+// moves. Errors: no start pattern, no start angle, a last step below 1 deg, an evaluation
+// the safety layer ends.
 Result<RiderCeiling> searchRiderCeiling(session::SessionRig& rig,
                                         const pipeline::PipelineOptions& method,
                                         const std::vector<double>& start_deg,

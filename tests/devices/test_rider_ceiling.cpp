@@ -85,18 +85,30 @@ TEST(RiderCeiling, RecoversADisplacedLocalOptimumAndRidesItAgainToTheSameScore) 
   EXPECT_LE(again->evaluations, options.max_evaluations + 1);  // + the start pattern
 }
 
+// Each start is scored as the search rides it, its edges to the whole degree: the shipped
+// pattern 0.4 deg later rounds back to the shipped one, so search_rpm is the score of the
+// reported pattern even when no poll fits the budget (before, it was the score of the
+// start as given, 0.4 deg off the reported pattern).
 TEST(RiderCeiling, StartsFromTheBestOfItsStartPatterns) {
   auto rig = modelRider();
   const Pattern shipped = fes::testing::shippedDefaultPattern();
+  const Pattern nudged = session::adjustPattern(shipped, {"a little later", 0.4, 0.0, 0.0});
   const Pattern poor = session::adjustPattern(shipped, {"much later", 90.0, 0.0, 0.0});
+  const double shipped_rpm = scoreOf(*rig, shipped);
+  // the fraction of a degree changes the ride, so the test tells the two scores apart
+  ASSERT_GT(std::abs(scoreOf(*rig, nudged) - shipped_rpm), 1e-6);
   study::CeilingOptions options;
   options.max_evaluations = 2;  // the two starts only: no poll fits the budget
-  const auto c =
-      study::searchRiderCeiling(*rig, shortEvaluation(), {0.0}, {poor, shipped}, options);
+  const auto c = study::searchRiderCeiling(*rig, shortEvaluation(), {0.0}, {poor, nudged}, options);
   ASSERT_TRUE(c) << c.error();
   EXPECT_EQ(c->evaluations, 2);
-  EXPECT_NEAR(c->search_rpm, scoreOf(*rig, shipped), 1e-9);
-  EXPECT_NEAR(c->pattern.muscles[0].on_deg, std::round(shipped.muscles[0].on_deg), 1e-9);
+  EXPECT_NEAR(c->search_rpm, shipped_rpm, 1e-9);
+  EXPECT_NEAR(scoreOf(*rig, c->pattern), c->search_rpm, 1e-9);
+  ASSERT_EQ(c->pattern.muscles.size(), shipped.muscles.size());
+  for (size_t i = 0; i < shipped.muscles.size(); ++i) {
+    EXPECT_DOUBLE_EQ(c->pattern.muscles[i].on_deg, shipped.muscles[i].on_deg);
+    EXPECT_DOUBLE_EQ(c->pattern.muscles[i].off_deg, shipped.muscles[i].off_deg);
+  }
 }
 
 // A fine-tuned pattern can stimulate a muscle all the way round (0 -> 359.9 deg): to the
