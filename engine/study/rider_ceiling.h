@@ -1,12 +1,12 @@
 #pragma once
 // How much faster could this rider ride at all? The sim-to-real study's yardstick for the
-// fine-tuning (CQL.md, "The ceiling"): a compass search of the pattern's ON/OFF angles on
-// the rider itself, scored by the study's own evaluation (30-s rides after the rest from
-// each evaluation start angle, a start failure counting 0 RPM). It rides the rider a
-// hundred times and more, which no person would sit through, so it is a bound for what
-// ten 10-s sessions can find, never a step of the product. It starts from the patterns
-// the method already has, so it measures the gain within reach of adapting them, not a
-// different way of cycling.
+// fine-tuning (CQL.md, "The ceiling"): a compass search (search/compass_search.h) of the
+// pattern's ON/OFF angles on the rider itself, scored by the study's own evaluation (30-s
+// rides after the rest from each evaluation start angle, a start failure counting 0 RPM).
+// It rides the rider a hundred times and more, which no person would sit through, so it is
+// a bound for what ten 10-s sessions can find, never a step of the product. It starts from
+// the patterns the method already has, so it measures the gain within reach of adapting
+// them, not a different way of cycling.
 #include <vector>
 
 #include "core/result.h"
@@ -41,7 +41,10 @@ struct RiderCeiling {
 
 // Searches from each of `starts` (in order; the best-scoring one is the first centre) on
 // `rig` with `method`'s evaluation (rest, length, stimulation) from each of `start_deg`.
-// Errors: no start pattern, no start angle, an evaluation the safety layer ends.
+// Each start is scored with its edges to the whole degree (and its legs linked), as the
+// search rides it, so `search_rpm` is the score of `pattern` also when the search never
+// moves. Errors: no start pattern, no start angle, a last step below 1 deg, an evaluation
+// the safety layer ends.
 Result<RiderCeiling> searchRiderCeiling(session::SessionRig& rig,
                                         const pipeline::PipelineOptions& method,
                                         const std::vector<double>& start_deg,
