@@ -190,7 +190,7 @@ bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
   // A start gained counts, even at a slower steady cadence (a rider the model-based
   // pattern cannot start from some angles needs a push there). Chosen on riders 1-10
   // (CQL.md, "Fifth pass"): demanding a win kept 5 rider-seeds of 20 on the model-based
-  // pattern instead of 1, among them 2 fine-tuned wins, and spared no further loss.
+  // pattern instead of 1, among them 3 fine-tuned wins (one +10 %), and spared no loss.
   // Demanding "no slower where both start" kept riders 24 and 30 (seed 2) from start rescues.
   return !compareRepeats(model_based_rpm, fine_tuned_rpm).loss;
 }
