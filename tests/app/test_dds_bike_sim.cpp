@@ -199,38 +199,46 @@ TEST_F(DdsBikeSim, CrankSamplesArriveAtLeast100HzAndTheBikeListensOnLoopbackOnly
   EXPECT_EQ(bike.stop(), 0);
 }
 
+// A controller starved by a loaded machine can see its stream go stale before the bike's
+// freeze at 1.0 s: a real stop, but not the one this test measures. Such an attempt (the
+// newest sample older than 0.9 s) is ridden again, up to three times in all; every attempt
+// must still stop on stale crank data.
 TEST_F(DdsBikeSim, AStalledCrankStreamStopsStimulationThroughTheSafetyLayer) {
-  const int domain = domainFor(1);
-  ChildProcess bike(bikeSimArgs(domain, {"--freeze-at", "1.0"}));
-  auto rig = makeRig(domain);
-  ASSERT_NE(rig, nullptr);
-  rig->prepareSession(0.0);
-  // stimulate; track the arrival of the newest sample (on the controller's clock)
-  double last_arrival_s = 0.0;
-  bool bike_stimulated = false;
-  stimulateUntil(
-      *rig,
-      [&] {
-        if (const auto r = rig->sensor().latest()) last_arrival_s = r->time_s;
-        bike_stimulated = bike_stimulated || bikeStimulates(rig->stimulator());
-        return false;
-      },
-      milliseconds{4000});
-  const double latched_s = rig->clock().now_s();
-  ASSERT_EQ(rig->safety().fault(), session::StopCause::stale_crank_data)
-      << rig->safety().stopReason();
-  EXPECT_TRUE(bike_stimulated) << "the bike applied the commands before the stall";
-  ASSERT_TRUE(waitFor([&] { return !bikeStimulates(rig->stimulator()); }, milliseconds{1000}));
-  const double off_s = rig->clock().now_s();
-  const double stall_ms = (latched_s - last_arrival_s) * 1000.0;
-  const double off_ms = (off_s - last_arrival_s) * 1000.0;
-  std::printf(
-      "[ measured ] crank stall -> safety layer stopped %.1f ms, bike status off %.1f ms "
-      "(goal <= 100 ms)\n",
-      stall_ms, off_ms);
-  EXPECT_GT(last_arrival_s, 0.9) << "samples until the freeze at 1.0 s";
-  EXPECT_LT(stall_ms, 500.0);
-  EXPECT_LT(off_ms, 1000.0);
+  constexpr int kAttempts = 3;
+  for (int attempt = 1; attempt <= kAttempts; ++attempt) {
+    const int domain = domainFor(1);
+    ChildProcess bike(bikeSimArgs(domain, {"--freeze-at", "1.0"}));
+    auto rig = makeRig(domain);
+    ASSERT_NE(rig, nullptr);
+    rig->prepareSession(0.0);
+    // stimulate; track the arrival of the newest sample (on the controller's clock)
+    double last_arrival_s = 0.0;
+    bool bike_stimulated = false;
+    stimulateUntil(
+        *rig,
+        [&] {
+          if (const auto r = rig->sensor().latest()) last_arrival_s = r->time_s;
+          bike_stimulated = bike_stimulated || bikeStimulates(rig->stimulator());
+          return false;
+        },
+        milliseconds{4000});
+    const double latched_s = rig->clock().now_s();
+    ASSERT_EQ(rig->safety().fault(), session::StopCause::stale_crank_data)
+        << rig->safety().stopReason();
+    EXPECT_TRUE(bike_stimulated) << "the bike applied the commands before the stall";
+    ASSERT_TRUE(waitFor([&] { return !bikeStimulates(rig->stimulator()); }, milliseconds{1000}));
+    const double off_s = rig->clock().now_s();
+    const double stall_ms = (latched_s - last_arrival_s) * 1000.0;
+    const double off_ms = (off_s - last_arrival_s) * 1000.0;
+    std::printf(
+        "[ measured ] attempt %d: crank stall -> safety layer stopped %.1f ms, bike status off "
+        "%.1f ms (goal <= 100 ms), newest sample at %.3f s\n",
+        attempt, stall_ms, off_ms, last_arrival_s);
+    EXPECT_LT(stall_ms, 500.0);
+    EXPECT_LT(off_ms, 1000.0);
+    if (last_arrival_s > 0.9) return;  // the freeze, not a starved moment, stopped it
+  }
+  ADD_FAILURE() << "every attempt went stale before the bike's freeze at 1.0 s";
 }
 
 TEST_F(DdsBikeSim, AFrozenControllerIsStoppedByTheBikeItself) {
