@@ -227,8 +227,10 @@ void TestWizardDdsRig::oneSessionOnTheBike() {
   // A machine loaded enough to starve a process for 50 ms (the crank stream's deadline) or
   // 100 ms (the bike's command lapse) stops the session through the safety layer, which is
   // right; the ride is then kept as stopped early (not a session) and the same session is
-  // ridden again for this check (once).
-  for (int attempt = 1; attempt <= 2; ++attempt) {
+  // ridden again for this check, up to twice: a second starved ride in a row was seen
+  // once at load 4.4 (a 100-ms controller lapse 7.85 s into the 10-s real-time ride).
+  constexpr int kAttempts = 3;
+  for (int attempt = 1; attempt <= kAttempts; ++attempt) {
     s->skipRest();
     QVERIFY(waitEnabled(s->startButton(), 5000));
     RideSignalThreads signal_threads(w_->state().worker());
@@ -246,13 +248,13 @@ void TestWizardDdsRig::oneSessionOnTheBike() {
         rec.stop_reason + " at " +
         (rec.samples.empty() ? std::string("start") : std::to_string(rec.samples.back().time_s)) +
         " s";
-    if (rec.stopped_by_safety && attempt == 1 &&
+    if (rec.stopped_by_safety && attempt < kAttempts &&
         (rec.stop_cause == session::StopCause::stale_crank_data ||
          rec.stop_cause == session::StopCause::controller_lapse)) {
       std::printf(
-          "session 1 stopped by the safety layer (%s): a starved process on this "
+          "session 1, ride %d, stopped by the safety layer (%s): a starved process on this "
           "loaded machine; kept as stopped early, riding session 1 again for the check\n",
-          why.c_str());
+          attempt, why.c_str());
       continue;
     }
     QVERIFY2(!rec.stopped_by_safety, why.c_str());
@@ -293,7 +295,7 @@ void TestWizardDdsRig::oneSessionOnTheBike() {
     kept_ = r.sessions.size();
     return;
   }
-  QFAIL("two sessions stopped by the safety layer");
+  QFAIL("three rides of session 1 stopped by the safety layer");
 }
 
 bool TestWizardDdsRig::startSessionAndWaitForStimulation() {
