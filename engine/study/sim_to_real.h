@@ -157,10 +157,11 @@ struct SimToRealOptions {
   std::vector<std::string> riders;  // specs, ridden in order for every seed
   int repeats = 3;                  // evaluations per pattern, 1-8 start angles
   // The start check, a step the product can take before it hands over a fine-tuned
-  // pattern: both patterns ride `check_s` from each of checkStartAngles(repeats) on the
-  // rider, and the fine-tuned one is delivered unless it loses that check by the study's
-  // own rule (compareRepeats: a new start failure, or slower beyond the spread); then the
-  // rider keeps the model-based pattern. Off: the fine-tuned pattern is delivered.
+  // pattern: both patterns ride `check_s` from each of checkStartAngles(check_angles, or
+  // repeats when 0) on the rider, and the fine-tuned one is delivered unless it loses that
+  // check by the study's own rule (compareRepeats: a new start failure, or slower beyond
+  // the spread); then the rider keeps the model-based pattern. Off: the fine-tuned
+  // pattern is delivered.
   bool start_check = false;
   double check_s = 10.0;  // as long as a session; cadence after the first 5 s
   // check start angles, a multiple of `repeats` up to 4x (0: `repeats`); more angles find
