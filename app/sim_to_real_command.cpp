@@ -183,12 +183,12 @@ int runSimToRealStudy(const QStringList& arguments) {
   options.start_check = parser.isSet(check_opt);
   if (parser.isSet(check_angles_opt)) {
     if (!options.start_check) return invalid("--check-angles needs --start-check");
-    const int r = options.repeats;
-    if (!parseBoundedInteger(parser.value(check_angles_opt), r, 4 * r, &options.check_angles) ||
+    const int r = options.repeats, most = study::kMaxCheckAnglesPerRepeat * r;
+    if (!parseBoundedInteger(parser.value(check_angles_opt), r, most, &options.check_angles) ||
         options.check_angles % r != 0) {
       return invalid("--check-angles = " + parser.value(check_angles_opt).toStdString() +
                      " is not a multiple of --repeats (" + std::to_string(r) + ") in [" +
-                     std::to_string(r) + ", " + std::to_string(4 * r) + "]");
+                     std::to_string(r) + ", " + std::to_string(most) + "]");
     }
   }
   if (parser.isSet(same_widths_opt) && !parser.isSet(ceiling_opt)) {
@@ -295,7 +295,7 @@ int runSimToRealStudy(const QStringList& arguments) {
     j["discard_start_up"] = po.transitions.discard_start_up;
     j["start_check"] = options.start_check;
     if (options.start_check) {
-      j["check_angles"] = options.check_angles > 0 ? options.check_angles : options.repeats;
+      j["check_angles"] = study::checkAngleCount(options);
     }
     if (options.ceiling) {
       j["ceiling_candidates"] = options.ceiling_search.max_evaluations;

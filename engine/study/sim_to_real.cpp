@@ -64,8 +64,7 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
   if (!mb || !ft) return Error{"rider " + spec + ": the method returned no evaluations"};
   if (options.start_check) {
     // before the evaluations, as the product would check before handing the pattern over
-    rider.check_start_deg =
-        checkStartAngles(options.check_angles > 0 ? options.check_angles : repeats);
+    rider.check_start_deg = checkStartAngles(checkAngleCount(options));
     for (const double deg : rider.check_start_deg) {
       pipeline::PipelineOptions at = method;
       at.evaluation_start_crank_deg = deg;
@@ -153,6 +152,10 @@ std::vector<double> evaluationStartAngles(int repeats) {
   std::vector<double> angles;
   for (int k = 0; k < repeats; ++k) angles.push_back(360.0 * k / repeats);
   return angles;
+}
+
+int checkAngleCount(const SimToRealOptions& options) {
+  return options.check_angles > 0 ? options.check_angles : options.repeats;
 }
 
 std::vector<double> checkStartAngles(int count) {
@@ -247,13 +250,13 @@ Result<SimToRealStudy> runSimToRealStudy(const CyclingModel& model,
   if (options.start_check && !(options.check_s >= 5.0 && options.check_s <= 60.0)) {
     return Error{"sim-to-real study: check_s must be in [5, 60] s"};
   }
+  const int max_check_angles = kMaxCheckAnglesPerRepeat * options.repeats;
   if (options.check_angles != 0 &&
-      (options.check_angles < options.repeats || options.check_angles > 4 * options.repeats ||
+      (options.check_angles < options.repeats || options.check_angles > max_check_angles ||
        options.check_angles % options.repeats != 0)) {
     return Error{"sim-to-real study: check_angles must be 0 or a multiple of repeats (" +
-                 std::to_string(options.repeats) + ") up to " +
-                 std::to_string(4 * options.repeats) + ", got " +
-                 std::to_string(options.check_angles)};
+                 std::to_string(options.repeats) + ") up to " + std::to_string(max_check_angles) +
+                 ", got " + std::to_string(options.check_angles)};
   }
   if (options.seeds.empty() || options.riders.empty()) {
     return Error{"sim-to-real study: needs at least one seed and one rider"};

@@ -53,6 +53,9 @@ std::vector<double> evaluationStartAngles(int repeats);
 // `count` a multiple of the evaluation's repeats it never rides an evaluation's start.
 std::vector<double> checkStartAngles(int count);
 
+// SimToRealOptions::check_angles is at most this many times `repeats`.
+inline constexpr int kMaxCheckAnglesPerRepeat = 4;
+
 // Both patterns' repeated evaluations on one rider (mean cadence after start-up of each
 // ride, one entry per start angle) and the study's verdict on them. A repeat below
 // kCyclingRpm is a start failure: the pattern did not get the rider cycling from that
@@ -157,15 +160,15 @@ struct SimToRealOptions {
   std::vector<std::string> riders;  // specs, ridden in order for every seed
   int repeats = 3;                  // evaluations per pattern, 1-8 start angles
   // The start check, a step the product can take before it hands over a fine-tuned
-  // pattern: both patterns ride `check_s` from each of checkStartAngles(check_angles, or
-  // repeats when 0) on the rider, and the fine-tuned one is delivered unless it loses that
-  // check by the study's own rule (compareRepeats: a new start failure, or slower beyond
-  // the spread); then the rider keeps the model-based pattern. Off: the fine-tuned
-  // pattern is delivered.
+  // pattern: both patterns ride `check_s` from each of checkStartAngles(checkAngleCount)
+  // on the rider, and the fine-tuned one is delivered unless it loses that check by the
+  // study's own rule (compareRepeats: a new start failure, or slower beyond the spread);
+  // then the rider keeps the model-based pattern. Off: the fine-tuned pattern is delivered.
   bool start_check = false;
   double check_s = 10.0;  // as long as a session; cadence after the first 5 s
-  // check start angles, a multiple of `repeats` up to 4x (0: `repeats`); more angles find
-  // stalls in narrower bands of the crank at one ride per pattern and angle each
+  // check start angles, a multiple of `repeats` up to kMaxCheckAnglesPerRepeat times it
+  // (0: `repeats`, checkAngleCount); more angles find stalls in narrower bands of the
+  // crank, at one ride per pattern and angle each
   int check_angles = 0;
   // after the evaluations, a ceiling search on the rider from the model-based and the
   // fine-tuned patterns (rider_ceiling.h): a yardstick, not a step of the product
@@ -176,6 +179,9 @@ struct SimToRealOptions {
   std::function<void(const StudyRider&)> on_rider;  // after each rider
   const std::atomic<bool>* cancel = nullptr;
 };
+
+// The start check's angle count: options.check_angles, or options.repeats when that is 0.
+int checkAngleCount(const SimToRealOptions& options);
 
 struct SimToRealStudy {
   std::vector<StudySeed> seeds;
