@@ -575,9 +575,11 @@ int runHeadlessCommand(const QStringList& arguments) {
   if (const auto gain = pipeline::fineTuningGainPercent(r)) {
     std::printf("fine-tuning gain: %+.1f %%\n", *gain);
   }
+  if (r.start_check) std::printf("%s\n", pipeline::describeStartCheck(*r.start_check).c_str());
   if (const pipeline::Evaluation* best = pipeline::recommended(r)) {
-    std::printf("rode fastest: %s (the therapist approves the pattern to use)\n",
-                best->label.c_str());
+    std::printf("recommended: %s (rode fastest%s; the therapist approves the pattern to use)\n",
+                best->label.c_str(),
+                r.start_check ? " of the patterns the start check allows" : "");
   }
   std::printf(
       "%zu sessions, %zu transitions; timings: train %.1f s, sessions %.1f s, "

@@ -57,6 +57,13 @@ std::string validatePipelineOptions(const PipelineOptions& options) {
   if (!(options.evaluation_s >= 5.0 && options.evaluation_s <= 600.0)) {
     return "pipeline: evaluation_s must be in [5, 600] s";
   }
+  if (options.start_check_angles < 0 || options.start_check_angles > kMaxStartCheckAngles) {
+    return "pipeline: start_check_angles must be in [0, " + std::to_string(kMaxStartCheckAngles) +
+           "], got " + std::to_string(options.start_check_angles);
+  }
+  if (!(options.start_check_s >= 5.0 && options.start_check_s <= 60.0)) {
+    return "pipeline: start_check_s must be in [5, 60] s";
+  }
   if (options.max_session_stops < 1 || options.max_session_stops > 10) {
     return "pipeline: max_session_stops must be in [1, 10], got " +
            std::to_string(options.max_session_stops);
@@ -113,7 +120,9 @@ std::optional<double> fineTuningGainPercent(const PipelineResult& result,
 
 const Evaluation* recommended(const PipelineResult& result) {
   const Evaluation* best = nullptr;
+  const bool fine_tuned_ruled_out = result.start_check && !result.start_check->delivers_fine_tuned;
   for (const Evaluation& e : result.evaluations) {
+    if (fine_tuned_ruled_out && e.label == "fine_tuned") continue;
     if (!best || e.mean_rpm > best->mean_rpm) best = &e;
   }
   return best;
@@ -285,6 +294,39 @@ Result<Evaluation> evaluateOnRider(session::SessionRig& rig, const PipelineOptio
   return e;
 }
 
+bool startCheckApplies(const PipelineOptions& options, const Pattern& fine_tuned) {
+  return options.start_check_angles > 0 && !fine_tuned.muscles.empty();
+}
+
+Result<StartCheck> runStartCheck(session::SessionRig& rig, const PipelineOptions& options,
+                                 const Pattern& model_based, const Pattern& fine_tuned) {
+  StartCheck check;
+  check.ride_s = options.start_check_s;
+  check.start_deg = checkStartAngles(options.start_check_angles);
+  for (const double deg : check.start_deg) {
+    PipelineOptions at = options;
+    at.evaluation_start_crank_deg = deg;
+    at.evaluation_s = options.start_check_s;
+    auto mb = evaluateOnRider(rig, at, "check model_based", model_based);
+    if (!mb) return Error{mb.error()};
+    auto ft = evaluateOnRider(rig, at, "check fine_tuned", fine_tuned);
+    if (!ft) return Error{ft.error()};
+    Evaluation mb_ride = std::move(mb).value(), ft_ride = std::move(ft).value();
+    // named for the history; the name does not change the ride
+    const std::string from = "start check from " + std::to_string(std::lround(deg)) + " deg: ";
+    mb_ride.recording.session = from + "model_based";
+    ft_ride.recording.session = from + "fine_tuned";
+    check.model_based_rpm.push_back(mb_ride.mean_rpm);
+    check.fine_tuned_rpm.push_back(ft_ride.mean_rpm);
+    check.model_based_rides.push_back(std::move(mb_ride.recording));
+    check.fine_tuned_rides.push_back(std::move(ft_ride.recording));
+  }
+  check.comparison = compareRepeats(check.model_based_rpm, check.fine_tuned_rpm);
+  check.delivers_fine_tuned =
+      startCheckDeliversFineTuned(check.model_based_rpm, check.fine_tuned_rpm);
+  return check;
+}
+
 Result<PipelineResult> runPipeline(const CyclingModel& model, session::SessionRig& rig,
                                    const PipelineOptions& options) {
   if (const std::string problem = validatePipelineOptions(options); !problem.empty()) {
@@ -395,6 +437,21 @@ Result<PipelineResult> runRiderStages(session::SessionRig& rig, const PipelineOp
            static_cast<double>(k + 1) / static_cast<double>(candidates.size()),
            e->label + ": " + std::to_string(e->mean_rpm) + " RPM");
     out.evaluations.push_back(std::move(e).value());
+  }
+  // 5. the start check, before the fine-tuned pattern may be recommended
+  if (startCheckApplies(options, out.fine_tuned.pattern)) {
+    if (cancelled(options)) {
+      out.cancelled = true;
+      return out;
+    }
+    auto check = runStartCheck(rig, options, out.model_based, out.fine_tuned.pattern);
+    if (!check) return Error{check.error()};
+    if (cancelled(options)) {
+      out.cancelled = true;
+      return out;
+    }
+    report(options, Stage::evaluation, 1.0, describeStartCheck(check.value()));
+    out.start_check = std::move(check).value();
   }
   out.timings.evaluation_s = secondsSince(t0);
   out.timings.total_s = secondsSince(total_t0);

@@ -13,6 +13,7 @@
 
 #include "core/result.h"
 #include "model/cycling_model.h"
+#include "pipeline/start_check.h"
 #include "rl/offline_finetune.h"
 #include "rl/trainer.h"
 #include "session/recording.h"
@@ -45,6 +46,12 @@ struct PipelineOptions {
   // ~50 s: 300 s leaves < 1 %), so the patterns are compared on an equally fresh rider.
   double evaluation_rest_s = 300.0;
   double evaluation_start_crank_deg = 0.0;
+  // The start check after the evaluations (start_check.h): both patterns ride
+  // start_check_s from each of checkStartAngles(start_check_angles), each after
+  // evaluation_rest_s, and a fine-tuned pattern that loses is not recommended. 3 angles
+  // (60, 180, 300 deg) is what the sim-to-real study measured; 0 = no check.
+  int start_check_angles = 3;
+  double start_check_s = 10.0;  // as long as a session; cadence after the first 5 s
   // A planned session the safety layer stops (with a stop the rig clears) is ridden again,
   // the same variant, start angle and rest; stopped this many times in a row, the method
   // ends: a rider or rig that stops every ride needs a person, not more stimulation. 3 is a
@@ -105,6 +112,9 @@ struct PipelineResult {
   rl::OfflineFineTuneResult finetune;
   rl::ExtractedPattern fine_tuned;
   std::vector<Evaluation> evaluations;  // model_based, fine_tuned, then emg when given
+  // the start check of the fine-tuned pattern against the model-based one; none when the
+  // options have no check or there is no fine-tuned pattern to check
+  std::optional<StartCheck> start_check;
   PipelineTimings timings;
   bool cancelled = false;
 };
@@ -118,7 +128,8 @@ std::optional<double> fineTuningGainPercent(const PipelineResult& result,
                                             double min_model_based_rpm = 0.0);
 
 // The evaluated pattern that rode the rider fastest (ties: the earlier, so model-based
-// before fine-tuned); nullptr without evaluations.
+// before fine-tuned), leaving out a fine-tuned pattern the start check ruled out; nullptr
+// without evaluations.
 const Evaluation* recommended(const PipelineResult& result);
 
 // Mean and sample sd of cadence over the samples with time >= from_s.
@@ -194,6 +205,13 @@ std::vector<std::pair<std::string, Pattern>> evaluationCandidates(const Pipeline
 // One evaluation ride on an equally rested rider.
 Result<Evaluation> evaluateOnRider(session::SessionRig& rig, const PipelineOptions& options,
                                    const std::string& label, const Pattern& pattern);
+
+// 5. The start check (start_check.h): per check angle the model-based then the fine-tuned
+// pattern, each ride evaluateOnRider's with evaluation_s = start_check_s from that angle.
+Result<StartCheck> runStartCheck(session::SessionRig& rig, const PipelineOptions& options,
+                                 const Pattern& model_based, const Pattern& fine_tuned);
+// Whether runRiderStages (and the evaluation stage) check this fine-tuned pattern.
+bool startCheckApplies(const PipelineOptions& options, const Pattern& fine_tuned);
 
 // Errors (invalid options, a safety stop that cannot be cleared) are values; the rig is
 // left with the stimulator stopped.

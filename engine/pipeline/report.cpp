@@ -49,7 +49,25 @@ std::string reportJson(const PipelineResult& r, const ReportContext& c) {
   ft["extraction_steady"] = r.fine_tuned.steady;
   j["fine_tuned"] = ft;
   if (emg) j["emg"] = evaluationJson(*emg);
-  // what the evaluations favour; the therapist approves a pattern, this only informs
+  // the start check (start_check.h): its rides' cadences and whether it ruled the
+  // fine-tuned pattern out of the recommendation
+  if (r.start_check) {
+    const StartCheck& sc = *r.start_check;
+    Json rides = Json::array();
+    for (size_t k = 0; k < sc.start_deg.size(); ++k) {
+      rides.push_back({{"start_crank_deg", number(sc.start_deg[k])},
+                       {"model_based_rpm", number(sc.model_based_rpm[k])},
+                       {"fine_tuned_rpm", number(sc.fine_tuned_rpm[k])}});
+    }
+    j["start_check"] = {{"ride_s", number(sc.ride_s)},
+                        {"rides", rides},
+                        {"spread_rpm", number(sc.comparison.spread_rpm)},
+                        {"new_start_failures", sc.comparison.new_start_failures},
+                        {"fine_tuned_may_be_recommended", sc.delivers_fine_tuned},
+                        {"verdict", describeStartCheck(sc)}};
+  }
+  // what the evaluations favour, leaving out a fine-tuned pattern the start check ruled
+  // out; the therapist approves a pattern, this only informs
   if (const Evaluation* best = recommended(r)) {
     j["recommended"] = {{"label", best->label}, {"mean_rpm", number(best->mean_rpm)}};
   }

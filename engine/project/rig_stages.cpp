@@ -240,7 +240,20 @@ Result<StageOutcome> evaluationStage(RiderProject& project, store::RowId run,
     evaluations.push_back(std::move(e).value());
     snapshots.push_back({rig.describe(), rig.saveState()});
   }
+  // the start check, after the evaluations (runRiderStages' order, so a run through the
+  // stages and an uninterrupted one ride the same)
+  std::optional<pipeline::StartCheck> check;
+  if (fine_tuned && pipeline::startCheckApplies(options, fine_tuned->record.pattern)) {
+    if (cancelled(context)) return cancelledOutcome(at);
+    auto ridden = pipeline::runStartCheck(rig, options, model_based->record.pattern,
+                                          fine_tuned->record.pattern);
+    if (!ridden) return Error{ridden.error()};
+    check = std::move(ridden).value();
+    summary +=
+        check->delivers_fine_tuned ? "; start check passed" : "; start check: fine-tuned ruled out";
+  }
   if (cancelled(context)) return cancelledOutcome(at);
+  const store::RigSnapshot after_check{rig.describe(), rig.saveState()};
   const double wall_s = secondsSince(t0);
   auto done = detail::commitStage(
       db, {run, "evaluation", 0, wall_s, summary, std::nullopt},
@@ -275,6 +288,32 @@ Result<StageOutcome> evaluationStage(RiderProject& project, store::RowId run,
           if (auto id = db.insertEvaluation(ev); !id) return Error{id.error()};
           if (auto saved = db.insertRigSnapshot(session_id.value(), snapshots[i]); !saved) {
             return Error{saved.error()};
+          }
+        }
+        if (check) {
+          // per angle the model-based then the fine-tuned ride, as ridden; the rig's state
+          // is known after the last one only
+          for (std::size_t k = 0; k < check->start_deg.size(); ++k) {
+            for (const bool is_fine_tuned : {false, true}) {
+              const auto& rides =
+                  is_fine_tuned ? check->fine_tuned_rides : check->model_based_rides;
+              const auto& rpm = is_fine_tuned ? check->fine_tuned_rpm : check->model_based_rpm;
+              double mean = 0.0, sd = 0.0;
+              pipeline::cadenceStatistics(rides[k], 5.0, &mean, &sd);
+              auto session_id =
+                  db.insertSession(sessionRecord(rows.value(), ++ordinal,
+                                                 is_fine_tuned ? fine_tuned->id : model_based->id,
+                                                 store::SessionKind::start_check, check->ride_s,
+                                                 check->start_deg[k], rpm[k], sd),
+                                   rides[k]);
+              if (!session_id) return Error{session_id.error()};
+              const bool last = is_fine_tuned && k + 1 == check->start_deg.size();
+              if (last) {
+                if (auto saved = db.insertRigSnapshot(session_id.value(), after_check); !saved) {
+                  return Error{saved.error()};
+                }
+              }
+            }
           }
         }
         return std::optional<store::RowId>{};

@@ -149,6 +149,34 @@ Result<pipeline::PipelineResult> loadRunResult(const RiderProject& project, stor
     e.sd_rpm = stored.record.sd_rpm;
     r.evaluations.push_back(std::move(e));
   }
+  // the start check's rides (schema 6), per angle the model-based then the fine-tuned one;
+  // its verdict is recomputed from their stored cadences by the same rule
+  pipeline::StartCheck check;
+  for (const store::RowId id : ids.value()) {
+    auto stored = db.loadSession(id);
+    if (!stored) return Error{stored.error()};
+    const store::SessionRecord& record = stored->record;
+    if (record.kind != store::SessionKind::start_check) continue;
+    auto pattern = db.loadPattern(record.pattern_id);
+    if (!pattern) return Error{pattern.error()};
+    const bool is_fine_tuned = pattern->record.origin == store::PatternOrigin::fine_tuned;
+    check.ride_s = record.planned_s;
+    if (!is_fine_tuned) check.start_deg.push_back(record.start_crank_deg);
+    (is_fine_tuned ? check.fine_tuned_rpm : check.model_based_rpm)
+        .push_back(record.mean_rpm.value_or(0.0));
+    (is_fine_tuned ? check.fine_tuned_rides : check.model_based_rides).push_back(stored->recording);
+  }
+  if (!check.start_deg.empty()) {
+    if (check.fine_tuned_rpm.size() != check.start_deg.size()) {
+      return Error{where + ": the start check has " + std::to_string(check.start_deg.size()) +
+                   " model-based and " + std::to_string(check.fine_tuned_rpm.size()) +
+                   " fine-tuned rides"};
+    }
+    check.comparison = pipeline::compareRepeats(check.model_based_rpm, check.fine_tuned_rpm);
+    check.delivers_fine_tuned =
+        pipeline::startCheckDeliversFineTuned(check.model_based_rpm, check.fine_tuned_rpm);
+    r.start_check = std::move(check);
+  }
   r.timings.train_s = rows.train_s;
   r.timings.sessions_s = rows.sessions_s;
   r.timings.finetune_s = rows.finetune_s;

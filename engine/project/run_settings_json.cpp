@@ -83,6 +83,8 @@ Json runObject(const RunSettings& s) {
   j["evaluation_s"] = o.evaluation_s;
   j["evaluation_rest_s"] = o.evaluation_rest_s;
   j["evaluation_start_crank_deg"] = o.evaluation_start_crank_deg;
+  j["start_check_angles"] = o.start_check_angles;
+  j["start_check_s"] = o.start_check_s;
   j["emg_pattern"] = o.emg_pattern ? Json::parse(toJson(*o.emg_pattern)) : Json(nullptr);
   // schema 3, only when set (a run without an approved base is stored as before)
   if (s.base_pattern_id) j["base_pattern_id"] = *s.base_pattern_id;
@@ -175,6 +177,10 @@ Result<RunSettings> runSettingsFromJson(const std::string& text, const std::stri
     o.evaluation_s = get("evaluation_s").get<double>();
     o.evaluation_rest_s = get("evaluation_rest_s").get<double>();
     o.evaluation_start_crank_deg = get("evaluation_start_crank_deg").get<double>();
+    // absent in projects from before the start check: their evaluation rode none
+    o.start_check_angles =
+        j.contains("start_check_angles") ? get("start_check_angles").get<int>() : 0;
+    o.start_check_s = j.contains("start_check_s") ? get("start_check_s").get<double>() : 10.0;
     if (!get("emg_pattern").is_null()) {
       auto pattern = parsePattern(get("emg_pattern").dump(), where + ": settings: emg_pattern");
       if (!pattern) return Error{pattern.error()};
@@ -273,8 +279,9 @@ StageId settingFixedBy(const std::string& field) {
   static const std::set<std::string> kFineTuning = {"finetune_beta", "finetune_steps",
                                                     "return_steps",  "cql_weight",
                                                     "cql_samples",   "cql_temperature"};
-  static const std::set<std::string> kEvaluation = {"evaluation_s", "evaluation_rest_s",
-                                                    "evaluation_start_crank_deg", "emg_pattern"};
+  static const std::set<std::string> kEvaluation = {
+      "evaluation_s", "evaluation_rest_s",  "evaluation_start_crank_deg",
+      "emg_pattern",  "start_check_angles", "start_check_s"};
   if (field == "label") return StageId::done;
   if (kTraining.count(field)) return StageId::training;
   if (kSession.count(field)) return StageId::session;

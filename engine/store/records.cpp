@@ -37,9 +37,10 @@ constexpr std::array<std::pair<TrainingKind, const char*>, 2> kTrainingKinds = {
     {TrainingKind::sac, "sac"},
     {TrainingKind::cql, "cql"},
 }};
-constexpr std::array<std::pair<SessionKind, const char*>, 2> kSessionKinds = {{
+constexpr std::array<std::pair<SessionKind, const char*>, 3> kSessionKinds = {{
     {SessionKind::adjustment, "adjustment"},
     {SessionKind::evaluation, "evaluation"},
+    {SessionKind::start_check, "start_check"},
 }};
 
 }  // namespace

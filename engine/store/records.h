@@ -23,8 +23,10 @@ enum class TrainingKind { sac, cql };  // model-based SAC, offline CQL fine-tuni
 const char* toString(TrainingKind kind);
 std::optional<TrainingKind> trainingKindFromString(const std::string& text);
 
-// An adjustment session (step 4, the ten varied patterns) or an evaluation (step 6).
-enum class SessionKind { adjustment, evaluation };
+// An adjustment session (step 4, the ten varied patterns), an evaluation (step 6) or a
+// ride of the start check (schema 6: the short rides from other crank angles after the
+// evaluations, pipeline/start_check.h).
+enum class SessionKind { adjustment, evaluation, start_check };
 const char* toString(SessionKind kind);
 std::optional<SessionKind> sessionKindFromString(const std::string& text);
 

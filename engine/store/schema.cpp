@@ -283,6 +283,25 @@ CREATE INDEX sessions_stopped_early ON sessions(pipeline_run_id, ordinal)
   WHERE stopped_early <> '';
 )sql";
 
+// Version 6: the start check's rides (pipeline/start_check.h) are sessions of their own
+// kind, 'start_check': short rides of the model-based and the fine-tuned pattern from the
+// crank angles the evaluation does not start from, kept with their samples so the
+// therapist sees why a fine-tuned pattern was or was not recommended. They are no
+// evaluations (no evaluations row): the dials and the report's cadence are the 30-s rides'.
+// Widened in place as version 5 did (every stored row satisfies the wider CHECK); the
+// index (a run's sessions by kind, what loadRunResult reads the check from) bumps the
+// schema cookie so other open connections reload it.
+constexpr std::string_view kVersion6 = R"sql(
+PRAGMA writable_schema = ON;
+UPDATE sqlite_schema
+   SET sql = replace(sql, 'kind IN (''adjustment'', ''evaluation''))',
+                     'kind IN (''adjustment'', ''evaluation'', ''start_check''))')
+ WHERE type = 'table' AND name = 'sessions';
+PRAGMA writable_schema = OFF;
+PRAGMA writable_schema = RESET;
+CREATE INDEX sessions_kind ON sessions(pipeline_run_id, kind);
+)sql";
+
 #undef FES_CREATED_AT
 
 }  // namespace
@@ -309,6 +328,8 @@ const std::vector<Migration>& migrations() {
        "sessions stopped by the safety layer with a stop the rig cleared kept as stopped early "
        "(cause 'safety stop') and ridden again, not counted as the run's sessions",
        kVersion5},
+      {6, "the start check's rides kept as sessions of kind 'start_check' (not evaluations)",
+       kVersion6},
   };
   return all;
 }

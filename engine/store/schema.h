@@ -16,7 +16,7 @@ struct Migration {
 
 // Every migration of this build, in order; the last one's version is kSchemaVersion.
 const std::vector<Migration>& migrations();
-inline constexpr int kSchemaVersion = 5;
+inline constexpr int kSchemaVersion = 6;
 
 // PRAGMA application_id of an FES Cycle database: "FESC" in ASCII. A database that
 // carries another program's id is refused rather than altered.

@@ -23,17 +23,6 @@ double median(std::vector<double> v) {
 
 bool starts(double rpm) { return rpm >= kCyclingRpm; }
 
-// max - min over the repeats that started (0 with fewer than two)
-double startedRange(const std::vector<double>& rpm) {
-  std::vector<double> started;
-  for (double x : rpm) {
-    if (starts(x)) started.push_back(x);
-  }
-  if (started.empty()) return 0.0;
-  const auto [lo, hi] = std::minmax_element(started.begin(), started.end());
-  return *hi - *lo;
-}
-
 bool cancelled(const SimToRealOptions& o) { return o.cancel && o.cancel->load(); }
 
 // Rides `rider.spec` through the method from `training`; the study's verdict on it.
@@ -63,21 +52,17 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
   const pipeline::Evaluation* ft = pipeline::findEvaluation(r.value(), "fine_tuned");
   if (!mb || !ft) return Error{"rider " + spec + ": the method returned no evaluations"};
   if (options.start_check) {
-    // before the evaluations, as the product would check before handing the pattern over
-    rider.check_start_deg = checkStartAngles(checkAngleCount(options));
-    for (const double deg : rider.check_start_deg) {
-      pipeline::PipelineOptions at = method;
-      at.evaluation_start_crank_deg = deg;
-      at.evaluation_s = options.check_s;
-      auto c_mb = pipeline::evaluateOnRider(rig, at, "check model_based", r->model_based);
-      if (!c_mb) return Error{"rider " + spec + ": " + c_mb.error()};
-      auto c_ft = pipeline::evaluateOnRider(rig, at, "check fine_tuned", r->fine_tuned.pattern);
-      if (!c_ft) return Error{"rider " + spec + ": " + c_ft.error()};
-      rider.check_model_based_rpm.push_back(c_mb->mean_rpm);
-      rider.check_fine_tuned_rpm.push_back(c_ft->mean_rpm);
+    // the method's own start check (runRiderStages, after the 0-deg evaluations), with
+    // the study's angles and ride length
+    if (!r->start_check) {
+      // no fine-tuned pattern to check (it never stimulates): the rider keeps the other
+      rider.delivered_fine_tuned = false;
+    } else {
+      rider.check_start_deg = r->start_check->start_deg;
+      rider.check_model_based_rpm = r->start_check->model_based_rpm;
+      rider.check_fine_tuned_rpm = r->start_check->fine_tuned_rpm;
+      rider.delivered_fine_tuned = r->start_check->delivers_fine_tuned;
     }
-    rider.delivered_fine_tuned =
-        startCheckDeliversFineTuned(rider.check_model_based_rpm, rider.check_fine_tuned_rpm);
   }
   rider.start_deg = evaluationStartAngles(repeats);
   // the method's own evaluations are the first start angle's
@@ -118,12 +103,6 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
 
 }  // namespace
 
-double cyclingMean(const std::vector<double>& rpm_per_start) {
-  double sum = 0.0;
-  for (double x : rpm_per_start) sum += starts(x) ? x : 0.0;
-  return rpm_per_start.empty() ? 0.0 : sum / static_cast<double>(rpm_per_start.size());
-}
-
 const char* toString(RiderGroup group) {
   switch (group) {
     case RiderGroup::control:
@@ -156,46 +135,6 @@ std::vector<double> evaluationStartAngles(int repeats) {
 
 int checkAngleCount(const SimToRealOptions& options) {
   return options.check_angles > 0 ? options.check_angles : options.repeats;
-}
-
-std::vector<double> checkStartAngles(int count) {
-  std::vector<double> angles;
-  for (int k = 0; k < count; ++k) angles.push_back(360.0 * (k + 0.5) / count);
-  return angles;
-}
-
-RiderComparison compareRepeats(const std::vector<double>& model_based_rpm,
-                               const std::vector<double>& fine_tuned_rpm) {
-  RiderComparison c;
-  c.model_based_rpm = cyclingMean(model_based_rpm);
-  c.fine_tuned_rpm = cyclingMean(fine_tuned_rpm);
-  c.spread_rpm = std::max(startedRange(model_based_rpm), startedRange(fine_tuned_rpm));
-  c.gain_rpm = c.fine_tuned_rpm - c.model_based_rpm;
-  c.gain_percent =
-      starts(c.model_based_rpm) ? 100.0 * (c.fine_tuned_rpm / c.model_based_rpm - 1.0) : 0.0;
-  const size_t n = std::min(model_based_rpm.size(), fine_tuned_rpm.size());
-  for (size_t k = 0; k < n; ++k) {
-    c.model_based_start_failures += starts(model_based_rpm[k]) ? 0 : 1;
-    c.fine_tuned_start_failures += starts(fine_tuned_rpm[k]) ? 0 : 1;
-    c.new_start_failures += starts(model_based_rpm[k]) && !starts(fine_tuned_rpm[k]) ? 1 : 0;
-  }
-  c.comparable = starts(std::max(c.model_based_rpm, c.fine_tuned_rpm));
-  c.win = c.comparable && c.new_start_failures == 0 && c.gain_rpm > c.spread_rpm;
-  c.loss = c.comparable && (c.new_start_failures > 0 || -c.gain_rpm > c.spread_rpm);
-  return c;
-}
-
-bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
-                                 const std::vector<double>& fine_tuned_rpm) {
-  // The check guards against a loss; it is not a second hurdle. The fine-tuned pattern is
-  // what the rider's own sessions support, so it is delivered unless the check says it
-  // loses by the study's rule: a new start failure, or slower beyond the check's spread.
-  // A start gained counts, even at a slower steady cadence (a rider the model-based
-  // pattern cannot start from some angles needs a push there). Chosen on riders 1-10
-  // (CQL.md, "Fifth pass"): demanding a win kept 5 rider-seeds of 20 on the model-based
-  // pattern instead of 1, among them 3 fine-tuned wins (one +10 %), and spared no loss.
-  // Demanding "no slower where both start" kept riders 24 and 30 (seed 2) from start rescues.
-  return !compareRepeats(model_based_rpm, fine_tuned_rpm).loss;
 }
 
 std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,
@@ -270,6 +209,8 @@ Result<SimToRealStudy> runSimToRealStudy(const CyclingModel& model,
     pipeline::PipelineOptions method = options.method;
     method.seed = seed;
     method.cancel = options.cancel;
+    method.start_check_angles = options.start_check ? checkAngleCount(options) : 0;
+    if (options.start_check) method.start_check_s = options.check_s;
     if (cancelled(options)) {
       study.cancelled = true;
       return study;

@@ -25,14 +25,14 @@
 
 namespace fes::study {
 
-// Below this a 30-s evaluation is a crawl, not cycling: a rider the model-based pattern
-// does not keep above it has no gain (0), and one neither pattern keeps above it is
-// neither a win nor a loss.
-inline constexpr double kCyclingRpm = 5.0;
-
-// The mean of per-start cadences with a start failure (below kCyclingRpm) as 0: the
-// study's score of a pattern on a rider (compareRepeats, the ceiling search).
-double cyclingMean(const std::vector<double>& rpm_per_start);
+// The repeat comparison and the start check's rule are the product's (pipeline/start_check.h):
+// the study measures the method with the rules the product applies.
+using pipeline::checkStartAngles;
+using pipeline::compareRepeats;
+using pipeline::cyclingMean;
+using pipeline::kCyclingRpm;
+using pipeline::startCheckDeliversFineTuned;
+using RiderComparison = pipeline::RepeatComparison;
 
 // Which question a rider answers in the report.
 enum class RiderGroup {
@@ -48,40 +48,8 @@ RiderGroup riderGroupOf(const std::string& spec);
 // `repeats` start angles evenly spaced over the revolution from 0 deg (3: 0, 120, 240).
 std::vector<double> evaluationStartAngles(int repeats);
 
-// `count` evenly spaced start angles, each halfway between two of a lattice of `count`
-// from 0 (3: 60, 180, 300; 6: 30, 90, ..., 330): where the start check rides. With
-// `count` a multiple of the evaluation's repeats it never rides an evaluation's start.
-std::vector<double> checkStartAngles(int count);
-
 // SimToRealOptions::check_angles is at most this many times `repeats`.
 inline constexpr int kMaxCheckAnglesPerRepeat = 4;
-
-// Both patterns' repeated evaluations on one rider (mean cadence after start-up of each
-// ride, one entry per start angle) and the study's verdict on them. A repeat below
-// kCyclingRpm is a start failure: the pattern did not get the rider cycling from that
-// angle, and its cadence counts as 0 (a rider who stalls rides nowhere), so a pattern
-// that stalls from some angles can neither hide behind a wide spread nor be a tie.
-struct RiderComparison {
-  double model_based_rpm = 0.0;  // mean over the repeats, start failures as 0
-  double fine_tuned_rpm = 0.0;
-  // the larger of the two patterns' ranges (max - min) over the start angles it started
-  // from: how much a 30-s evaluation of the same cycling pattern varies by where it starts
-  double spread_rpm = 0.0;
-  double gain_rpm = 0.0;               // fine_tuned_rpm - model_based_rpm
-  double gain_percent = 0.0;           // 100 (ft / mb - 1); 0 when mb < kCyclingRpm
-  int model_based_start_failures = 0;  // repeats below kCyclingRpm
-  int fine_tuned_start_failures = 0;
-  // start angles the model-based pattern started from and the fine-tuned one did not
-  int new_start_failures = 0;
-  bool comparable = false;  // either pattern cycles (mean >= kCyclingRpm)
-  // comparable, no new start failure and gain_rpm > spread_rpm
-  bool win = false;
-  // comparable and a new start failure or -gain_rpm > spread_rpm
-  bool loss = false;
-};
-// The verdict on equally long, non-empty lists of per-start-angle cadences.
-RiderComparison compareRepeats(const std::vector<double>& model_based_rpm,
-                               const std::vector<double>& fine_tuned_rpm);
 
 // One of the rider's ten sessions, as ridden (what the fine-tuning learned from).
 struct StudySession {
@@ -188,12 +156,6 @@ struct SimToRealStudy {
   std::vector<StudyRider> riders;  // seed-major, then the options' rider order
   bool cancelled = false;
 };
-
-// The start check's verdict on the check rides (per check angle): deliver fine-tuned?
-// Yes unless it loses them by the study's rule (compareRepeats: a new start failure, or
-// slower beyond the spread); a start gained counts.
-bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
-                                 const std::vector<double>& fine_tuned_rpm);
 
 // Errors: invalid options, a seed whose training learned no pattern, a rig the factory
 // cannot make, a safety stop on a rider. A rider whose sessions give no usable data is a

@@ -60,13 +60,25 @@ const std::string kReduced =
 // The report's structure and numbers of a finished run in `out`.
 void expectDocumentedReport(const CliRun& run, const fs::path& out) {
   EXPECT_NE(run.err.find("training"), std::string::npos) << "progress on stderr";
-  EXPECT_NE(run.out.find("rode fastest: "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("recommended: "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("start check (10-s rides from 60, 180 and 300 deg): "), std::string::npos)
+      << run.out;
   const auto j = readJson(out / "report.json");
   EXPECT_EQ(j["format"], "fescycle.report/1");
   ASSERT_TRUE(j.contains("recommended"));
+  // the start check: both patterns from 60, 180 and 300 deg; a fine-tuned pattern it rules
+  // out is not recommended, however fast its 30-s evaluation
+  ASSERT_TRUE(j.contains("start_check"));
+  const auto& check = j["start_check"];
+  ASSERT_EQ(check["rides"].size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_DOUBLE_EQ(check["rides"][k]["start_crank_deg"].get<double>(), 60.0 + 120.0 * k);
+  }
+  const bool fine_tuned_allowed = check["fine_tuned_may_be_recommended"].get<bool>();
   const double fastest =
       std::max({j["model_based"]["mean_rpm"].get<double>(),
-                j["fine_tuned"]["mean_rpm"].get<double>(), j["emg"]["mean_rpm"].get<double>()});
+                fine_tuned_allowed ? j["fine_tuned"]["mean_rpm"].get<double>() : -1.0,
+                j["emg"]["mean_rpm"].get<double>()});
   EXPECT_DOUBLE_EQ(j["recommended"]["mean_rpm"].get<double>(), fastest);
   expectAllNumbersFinite(j, "report");
   for (const char* key : {"model_based", "fine_tuned", "emg"}) {
@@ -138,7 +150,10 @@ void expectOutputsAndDatabase(const fs::path& out) {
   }
   auto db = fes::store::Store::open((out / "fescycle.db").string());
   ASSERT_TRUE(db) << db.error();
-  EXPECT_EQ(db->countRows("sessions").value(), 13);  // ten sessions + three evaluations
+  // ten sessions, three evaluations, six start-check rides
+  EXPECT_EQ(db->countRows("sessions").value(), 19);
+  EXPECT_EQ(db->countRows("evaluations").value(), 3)
+      << "the start check's rides are no evaluations";
   const auto j = readJson(out / "report.json");
   int samples = 0;
   for (const auto& s : j["sessions"]) samples += s["samples"].get<int>();
@@ -157,7 +172,20 @@ void expectOutputsAndDatabase(const fs::path& out) {
     }
     evaluation_rows += n;
   }
-  EXPECT_EQ(db->countRows("session_samples").value(), samples + evaluation_rows);
+  // + the six start-check rides: 401 rows each for 10 s, fewer when the layer stopped one
+  const auto check_rows = db->sessionIds(1).value();
+  int start_check_rows = 0, start_check_rides = 0;
+  for (const auto id : check_rows) {
+    const auto ride = db->loadSession(id).value();
+    if (ride.record.kind != fes::store::SessionKind::start_check) continue;
+    ++start_check_rides;
+    const int n = static_cast<int>(ride.recording.samples.size());
+    EXPECT_TRUE(n == 401 || (ride.recording.stopped_by_safety && n < 401))
+        << ride.recording.session;
+    start_check_rows += n;
+  }
+  EXPECT_EQ(start_check_rides, 6);
+  EXPECT_EQ(db->countRows("session_samples").value(), samples + evaluation_rows + start_check_rows);
   EXPECT_EQ(db->countRows("evaluations").value(), 3);
   EXPECT_EQ(db->countRows("training_runs").value(), 2);  // SAC, then CQL
   // each training run records the reward and settings that produced its pattern

@@ -124,7 +124,7 @@ TEST(HeadlessResume, KilledInSession4TheRerunRidesOnAsIfNeverStopped) {
   EXPECT_EQ(completions(db, "training"), 1);
   EXPECT_EQ(completions(db, "session", 4), 1) << "session 4 ridden once";
   const auto ids = db.sessionIds(1).value();
-  ASSERT_EQ(ids.size(), 10u + 2u);  // ten sessions, two evaluations
+  ASSERT_EQ(ids.size(), 10u + 2u + 6u);  // ten sessions, two evaluations, six start-check rides
   for (std::size_t k = 0; k < before.size(); ++k) {
     const auto now = db.loadSession(ids[k]).value();
     EXPECT_EQ(now.id, before[k].id);
@@ -155,8 +155,8 @@ TEST(HeadlessResume, AFinishedRunIsKeptAndTheSameCommandAddsASecond) {
   EXPECT_NE(second.err.find("new run 2"), std::string::npos) << second.err;
   fes::store::Store db = openDb(out);
   EXPECT_EQ(db.countRows("pipeline_runs").value(), 2);
-  EXPECT_EQ(db.sessionIds(1).value().size(), 12u) << "the first run's sessions are kept";
-  EXPECT_EQ(db.sessionIds(2).value().size(), 12u);
+  EXPECT_EQ(db.sessionIds(1).value().size(), 18u) << "the first run's sessions are kept";
+  EXPECT_EQ(db.sessionIds(2).value().size(), 18u);
   EXPECT_NE(fes::testing::slurp(out / "report.json"), first_report) << "the report is run 2's";
 }
 

@@ -197,7 +197,7 @@ TEST(HeadlessSignal, StopsFirstKeepsTheDataAndTheRerunCompletes) {
   ASSERT_EQ(done.exit_code, 0) << done.err;
   EXPECT_NE(done.err.find("next: session 4"), std::string::npos) << done.err;
   const SessionRows rows = sessionRows(out);
-  ASSERT_EQ(rows.completed.size(), 10u + 2u);  // ten sessions, two evaluations
+  ASSERT_EQ(rows.completed.size(), 10u + 2u + 6u);  // ten sessions, two evaluations, six checks
   EXPECT_EQ(rows.stopped_early.size(), 2u) << "the interrupted rides stay kept";
   for (size_t k = 0; k < before.size(); ++k) {
     EXPECT_EQ(rows.completed[k].id, before[k]);

@@ -252,8 +252,9 @@ TEST_F(RiderProjectStages, AFinishedStageIsRefused) {
   EXPECT_NE(state_->refused_model.find("not model"), std::string::npos) << state_->refused_model;
   const store::Store& db = state_->project->store();
   EXPECT_EQ(db.countRows("stage_completions").value(), 1 + 1 + 1 + 4 + 1 + 1);
-  EXPECT_EQ(db.countRows("sessions").value(), 4 + 3);
-  EXPECT_EQ(db.countRows("rig_snapshots").value(), 4 + 3);
+  // four sessions, three evaluations, six start-check rides (the rig's state after the last)
+  EXPECT_EQ(db.countRows("sessions").value(), 4 + 3 + 6);
+  EXPECT_EQ(db.countRows("rig_snapshots").value(), 4 + 3 + 1);
 }
 
 TEST_F(RiderProjectStages, LoadRunResultEqualsRunPipelineToTheBit) {

@@ -121,7 +121,8 @@ TEST(SessionStops, AClearedStopIsKeptApartAndTheSameSessionRiddenAgain) {
   StoppingRig rig({3});  // session 3's first ride
   const auto r = pipeline::runRiderStages(rig, reducedPipelineOptions(), training);
   ASSERT_TRUE(r) << r.error();
-  EXPECT_EQ(rig.rides(), 10 + 1 + 2) << "ten sessions, one re-ride, two evaluations";
+  EXPECT_EQ(rig.rides(), 10 + 1 + 2 + 6)
+      << "ten sessions, one re-ride, two evaluations, six start-check rides";
   expectTenCompleteSessions(r.value());
   ASSERT_EQ(r->stopped_sessions.size(), 1u);
   expectStoppedThenComplete(r->stopped_sessions[0], r->sessions[2], 3);

@@ -699,7 +699,11 @@ TEST_F(StoreTest, SchemaFiveAcceptsSafetyStopsAndKeepsVersionFourRows) {
   ASSERT_TRUE(opened_before.ok()) << opened_before.error();
   Store before = std::move(opened_before).value();
   EXPECT_EQ(before.countRows("sessions").value(), 1);  // its schema is loaded
-  Store store = openOrFail(path);
+  const std::vector<fes::store::Migration> five(fes::store::migrations().begin(),
+                                                fes::store::migrations().begin() + 5);
+  fes::Result<Store> upgraded = Store::open(path, five);
+  ASSERT_TRUE(upgraded.ok()) << upgraded.error();
+  Store store = std::move(upgraded).value();
   EXPECT_EQ(store.schemaVersion().value(), 5);
   EXPECT_EQ(rawInteger(path,
                        "SELECT count(*) FROM pragma_integrity_check WHERE "
@@ -723,4 +727,62 @@ TEST_F(StoreTest, SchemaFiveAcceptsSafetyStopsAndKeepsVersionFourRows) {
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().find("CHECK constraint failed"), std::string::npos) << refused.error();
   EXPECT_EQ(store.countRows("sessions").value(), 3);
+}
+
+// Schema 6 widens the CHECK of sessions.kind in place ('start_check', the start check's
+// rides): a version-5 file with an evaluation upgrades with it intact, the new kind is then
+// accepted and read back, a version-5 connection refuses it, and any other kind is refused.
+TEST_F(StoreTest, SchemaSixKeepsStartCheckRidesAndVersionFiveRows) {
+  const std::string path = file("upgrade_to_6.db");
+  const std::vector<fes::store::Migration> five(fes::store::migrations().begin(),
+                                                fes::store::migrations().begin() + 5);
+  Fixture ids;
+  {
+    fes::Result<Store> opened = Store::open(path, five);
+    ASSERT_TRUE(opened.ok()) << opened.error();
+    Store v5 = std::move(opened).value();
+    EXPECT_EQ(v5.schemaVersion().value(), 5);
+    ids = basicRows(v5);
+    fes::store::SessionRecord record = sessionRecord(ids, 1);
+    record.kind = fes::store::SessionKind::evaluation;
+    ASSERT_TRUE(v5.insertSession(record, randomRecording(3, 1)).ok());
+    record.ordinal = 2;
+    record.kind = fes::store::SessionKind::start_check;
+    const fes::Result<RowId> refused = v5.insertSession(record, randomRecording(3, 2));
+    ASSERT_FALSE(refused.ok()) << "version 5 has no 'start_check'";
+    EXPECT_NE(refused.error().find("CHECK constraint failed"), std::string::npos)
+        << refused.error();
+  }
+  Store store = openOrFail(path);
+  EXPECT_EQ(store.schemaVersion().value(), 6);
+  EXPECT_EQ(rawInteger(path,
+                       "SELECT count(*) FROM pragma_integrity_check WHERE "
+                       "integrity_check = 'ok'"),
+            1);
+  EXPECT_EQ(rawInteger(path, "SELECT count(*) FROM sessions WHERE kind = 'evaluation'"), 1);
+  EXPECT_EQ(rawInteger(path,
+                       "SELECT count(*) FROM sqlite_schema WHERE type = 'index' AND "
+                       "name = 'sessions_kind'"),
+            1);
+  fes::store::SessionRecord record = sessionRecord(ids, 2);
+  record.kind = fes::store::SessionKind::start_check;
+  record.start_crank_deg = 180.0;
+  const fes::Result<RowId> kept = store.insertSession(record, randomRecording(3, 3));
+  ASSERT_TRUE(kept.ok()) << kept.error();
+  const auto loaded = store.loadSession(kept.value()).value().record;
+  EXPECT_EQ(loaded.kind, fes::store::SessionKind::start_check);
+  EXPECT_DOUBLE_EQ(loaded.start_crank_deg, 180.0);
+  EXPECT_STREQ(fes::store::toString(fes::store::SessionKind::start_check), "start_check");
+  EXPECT_EQ(fes::store::sessionKindFromString("start_check"), fes::store::SessionKind::start_check);
+  // any other kind is still refused, whoever writes it
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
+  const std::string insert =
+      "INSERT INTO sessions (pipeline_run_id, ordinal, pattern_id, rider_id, kind, planned_s, "
+      "start_crank_deg, sample_period_s, assisted, stopped_by_safety) VALUES (" +
+      std::to_string(ids.run) + ", 3, " + std::to_string(ids.pattern) + ", " +
+      std::to_string(ids.rider) + ", 'warm-up', 10, 0, 0.025, 0, 0)";
+  EXPECT_EQ(sqlite3_exec(raw, insert.c_str(), nullptr, nullptr, nullptr), SQLITE_CONSTRAINT);
+  sqlite3_close(raw);
+  EXPECT_EQ(store.countRows("sessions").value(), 2);
 }

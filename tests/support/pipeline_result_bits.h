@@ -88,6 +88,23 @@ inline void expectSameResultToTheBit(const pipeline::PipelineResult& a,
     expectSameRecording(a.evaluations[k].recording, b.evaluations[k].recording);
     EXPECT_TRUE(sameBits(a.evaluations[k].mean_rpm, b.evaluations[k].mean_rpm)) << k;
   }
+  ASSERT_EQ(a.start_check.has_value(), b.start_check.has_value());
+  if (a.start_check) {
+    const pipeline::StartCheck& x = *a.start_check;
+    const pipeline::StartCheck& y = *b.start_check;
+    EXPECT_TRUE(sameBits(x.ride_s, y.ride_s));
+    ASSERT_EQ(x.start_deg.size(), y.start_deg.size());
+    ASSERT_EQ(x.model_based_rides.size(), y.model_based_rides.size());
+    ASSERT_EQ(x.fine_tuned_rides.size(), y.fine_tuned_rides.size());
+    for (std::size_t k = 0; k < x.start_deg.size(); ++k) {
+      EXPECT_TRUE(sameBits(x.start_deg[k], y.start_deg[k])) << k;
+      EXPECT_TRUE(sameBits(x.model_based_rpm[k], y.model_based_rpm[k])) << k;
+      EXPECT_TRUE(sameBits(x.fine_tuned_rpm[k], y.fine_tuned_rpm[k])) << k;
+      expectSameRecording(x.model_based_rides[k], y.model_based_rides[k]);
+      expectSameRecording(x.fine_tuned_rides[k], y.fine_tuned_rides[k]);
+    }
+    EXPECT_EQ(x.delivers_fine_tuned, y.delivers_fine_tuned);
+  }
 }
 
 }  // namespace fes::testing

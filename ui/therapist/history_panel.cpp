@@ -106,7 +106,8 @@ void HistoryPanel::setSnapshot(const ProjectSnapshot& snapshot, const store::Sto
     if (label.isEmpty()) {
       label = QString::fromStdString(h.kind) + QStringLiteral(" ") + QString::number(h.ordinal);
     }
-    if (h.kind == "evaluation") label.replace(QLatin1Char('_'), QLatin1Char('-'));
+    if (h.kind == "evaluation" || h.kind == "start_check")
+      label.replace(QLatin1Char('_'), QLatin1Char('-'));
     if (h.run_id) label = tr("run %1, %2").arg(*h.run_id).arg(label);
     if (h.stopped_by_safety) label += tr(" — stopped by safety");
     set(kSession, label);

@@ -21,6 +21,58 @@ QString labelText(const std::string& label) {
   return QString::fromStdString(label);
 }
 
+// "60°, 180° and 300°"
+QString anglesText(const std::vector<double>& angles) {
+  QStringList parts;
+  for (const double a : angles) parts << QStringLiteral("%1°").arg(a, 0, 'f', 0);
+  if (parts.size() < 2) return parts.join(QString());
+  const QString last = parts.takeLast();
+  return parts.join(QStringLiteral(", ")) + QWizardPage::tr(" and ") + last;
+}
+
+QString rpmList(const std::vector<double>& rpm) {
+  QStringList parts;
+  for (const double x : rpm) parts << QString::number(x, 'f', 1);
+  return parts.join(QStringLiteral(" / "));
+}
+
+// The start check's rides and what they mean for the recommendation, for the rider.
+QString startCheckText(const pipeline::StartCheck& check) {
+  QString text = QWizardPage::tr(
+                     "<b>Start check</b> (%1-s rides from %2): model-based %3 RPM, "
+                     "fine-tuned %4 RPM.")
+                     .arg(check.ride_s, 0, 'f', 0)
+                     .arg(anglesText(check.start_deg))
+                     .arg(rpmList(check.model_based_rpm))
+                     .arg(rpmList(check.fine_tuned_rpm));
+  const pipeline::RepeatComparison& c = check.comparison;
+  if (c.new_start_failures > 0) {
+    std::vector<double> lost;
+    for (std::size_t k = 0; k < check.start_deg.size(); ++k) {
+      if (check.model_based_rpm[k] >= pipeline::kCyclingRpm &&
+          check.fine_tuned_rpm[k] < pipeline::kCyclingRpm) {
+        lost.push_back(check.start_deg[k]);
+      }
+    }
+    text += " " + QWizardPage::tr(
+                      "The fine-tuned pattern did not get you going from %1, where "
+                      "the model-based one did, so it is not recommended.")
+                      .arg(anglesText(lost));
+  } else if (!check.delivers_fine_tuned) {
+    text += " " + QWizardPage::tr(
+                      "The fine-tuned pattern rode slower by more than the rides "
+                      "differ among themselves (%1 RPM), so it is not recommended.")
+                      .arg(c.spread_rpm, 0, 'f', 1);
+  } else if (!c.comparable) {
+    text += " " + QWizardPage::tr("Neither pattern got you going in these rides.");
+  } else {
+    text += " " + QWizardPage::tr(
+                      "The fine-tuned pattern got you going from every angle the "
+                      "model-based one did.");
+  }
+  return text;
+}
+
 bool writeFile(const QString& path, const QByteArray& bytes) {
   QFile f(path);
   return f.open(QIODevice::WriteOnly | QIODevice::Truncate) && f.write(bytes) == bytes.size();
@@ -155,9 +207,19 @@ void ComparePage::showResult() {
   if (r.evaluations.empty()) {
     if (stage == project::StageId::evaluation) {
       const auto settings = state_.settings();
-      summary_->setText(tr("Ride each pattern for %1 s, with a rest before each so both are "
-                           "compared on rested muscles.")
-                            .arg(settings ? settings->options.evaluation_s : 30.0));
+      QString text = tr("Ride each pattern for %1 s, with a rest before each so both are "
+                        "compared on rested muscles.")
+                         .arg(settings ? settings->options.evaluation_s : 30.0);
+      if (settings && settings->options.start_check_angles > 0) {
+        text +=
+            " " +
+            tr("Then the start check: both patterns for %1 s from %2, so a "
+               "fine-tuned pattern that cannot get you going from where the "
+               "model-based one does is not recommended.")
+                .arg(settings->options.start_check_s)
+                .arg(anglesText(pipeline::checkStartAngles(settings->options.start_check_angles)));
+      }
+      summary_->setText(text);
     }
     return;
   }
@@ -177,8 +239,14 @@ void ComparePage::showResult() {
   if (const auto gain = pipeline::fineTuningGainPercent(r)) {
     lines << tr("Fine-tuning changed the cadence by %1 %.").arg(*gain, 0, 'f', 1);
   }
+  if (r.start_check) lines << startCheckText(*r.start_check);
   if (const pipeline::Evaluation* best = pipeline::recommended(r)) {
-    lines << "<b>" + tr("Rode fastest: %1.").arg(labelText(best->label)) + "</b>";
+    lines << "<b>" +
+                 (r.start_check ? tr("Recommended: %1 (rode fastest of the patterns the start "
+                                     "check allows).")
+                                : tr("Recommended: %1 (rode fastest)."))
+                     .arg(labelText(best->label)) +
+                 "</b>";
     choice_->setCurrentIndex(choice_->findData(QString::fromStdString(best->label)));
   }
   summary_->setText(lines.join("<br>"));

@@ -1,0 +1,115 @@
+#include "pipeline/start_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace fes::pipeline {
+namespace {
+
+bool starts(double rpm) { return rpm >= kCyclingRpm; }
+
+// max - min over the rides that started (0 with fewer than two)
+double startedRange(const std::vector<double>& rpm) {
+  std::vector<double> started;
+  for (double x : rpm) {
+    if (starts(x)) started.push_back(x);
+  }
+  if (started.empty()) return 0.0;
+  const auto [lo, hi] = std::minmax_element(started.begin(), started.end());
+  return *hi - *lo;
+}
+
+std::string degrees(const std::vector<double>& angles) {
+  std::string text;
+  for (size_t k = 0; k < angles.size(); ++k) {
+    text += (k == 0                   ? ""
+             : k + 1 == angles.size() ? " and "
+                                      : ", ") +
+            std::to_string(static_cast<int>(std::lround(angles[k])));
+  }
+  return text + " deg";
+}
+
+}  // namespace
+
+double cyclingMean(const std::vector<double>& rpm_per_start) {
+  double sum = 0.0;
+  for (double x : rpm_per_start) sum += starts(x) ? x : 0.0;
+  return rpm_per_start.empty() ? 0.0 : sum / static_cast<double>(rpm_per_start.size());
+}
+
+std::vector<double> checkStartAngles(int count) {
+  std::vector<double> angles;
+  for (int k = 0; k < count; ++k) angles.push_back(360.0 * (k + 0.5) / count);
+  return angles;
+}
+
+RepeatComparison compareRepeats(const std::vector<double>& model_based_rpm,
+                                const std::vector<double>& fine_tuned_rpm) {
+  RepeatComparison c;
+  c.model_based_rpm = cyclingMean(model_based_rpm);
+  c.fine_tuned_rpm = cyclingMean(fine_tuned_rpm);
+  c.spread_rpm = std::max(startedRange(model_based_rpm), startedRange(fine_tuned_rpm));
+  c.gain_rpm = c.fine_tuned_rpm - c.model_based_rpm;
+  c.gain_percent =
+      starts(c.model_based_rpm) ? 100.0 * (c.fine_tuned_rpm / c.model_based_rpm - 1.0) : 0.0;
+  const size_t n = std::min(model_based_rpm.size(), fine_tuned_rpm.size());
+  for (size_t k = 0; k < n; ++k) {
+    c.model_based_start_failures += starts(model_based_rpm[k]) ? 0 : 1;
+    c.fine_tuned_start_failures += starts(fine_tuned_rpm[k]) ? 0 : 1;
+    c.new_start_failures += starts(model_based_rpm[k]) && !starts(fine_tuned_rpm[k]) ? 1 : 0;
+  }
+  c.comparable = starts(std::max(c.model_based_rpm, c.fine_tuned_rpm));
+  c.win = c.comparable && c.new_start_failures == 0 && c.gain_rpm > c.spread_rpm;
+  c.loss = c.comparable && (c.new_start_failures > 0 || -c.gain_rpm > c.spread_rpm);
+  return c;
+}
+
+bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
+                                 const std::vector<double>& fine_tuned_rpm) {
+  // The check guards against a loss; it is not a second hurdle. The fine-tuned pattern is
+  // what the rider's own sessions support, so it is delivered unless the check says it
+  // loses: a new start failure, or slower beyond the check's spread. A start gained counts,
+  // even at a slower steady cadence (a rider the model-based pattern cannot start from some
+  // angles needs a push there). Chosen on riders 1-10 (CQL.md, "Fifth pass"): demanding a
+  // win kept 5 rider-seeds of 20 on the model-based pattern instead of 1, among them 3
+  // fine-tuned wins (one +10 %), and spared no loss. Demanding "no slower where both
+  // start" kept riders 24 and 30 (seed 2) from start rescues.
+  return !compareRepeats(model_based_rpm, fine_tuned_rpm).loss;
+}
+
+std::string describeStartCheck(const StartCheck& check) {
+  char head[96];
+  std::snprintf(head, sizeof head, "start check (%.0f-s rides from %s): ", check.ride_s,
+                degrees(check.start_deg).c_str());
+  const RepeatComparison& c = check.comparison;
+  std::string text = head;
+  if (c.new_start_failures > 0) {
+    std::vector<double> lost;
+    for (size_t k = 0; k < check.start_deg.size(); ++k) {
+      if (starts(check.model_based_rpm[k]) && !starts(check.fine_tuned_rpm[k])) {
+        lost.push_back(check.start_deg[k]);
+      }
+    }
+    text += "the fine-tuned pattern did not start the rider from " + degrees(lost) +
+            ", where the model-based one did";
+  } else if (!c.comparable) {
+    text += "neither pattern started the rider";
+  } else {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "the fine-tuned pattern rode %.1f RPM against the model-based %.1f "
+                  "(spread %.1f RPM)",
+                  c.fine_tuned_rpm, c.model_based_rpm, c.spread_rpm);
+    text += line;
+    if (c.fine_tuned_start_failures < c.model_based_start_failures) {
+      text += ", and started the rider from more angles";
+    }
+  }
+  text += check.delivers_fine_tuned ? "; the fine-tuned pattern may be recommended"
+                                    : "; the model-based pattern is recommended";
+  return text;
+}
+
+}  // namespace fes::pipeline

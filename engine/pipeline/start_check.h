@@ -1,0 +1,83 @@
+#pragma once
+// The start check (CQL.md, "Start failures and the start check"): before the fine-tuned
+// pattern is recommended, both patterns ride short rides from crank angles the 30-s
+// evaluation does not start from. A fine-tuned pattern that does not get the rider going
+// from an angle the model-based one does, or rides slower beyond the rides' own spread,
+// is ruled out: a home cyclist alone cannot push the crank past a dead spot, and one ride
+// from 0 deg cannot see that. The sim-to-real study (study/sim_to_real.h) measures the
+// method with the same rides and the same rule.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "pattern/pattern.h"
+#include "session/recording.h"
+
+namespace fes::pipeline {
+
+// PipelineOptions::start_check_angles is at most this many.
+inline constexpr int kMaxStartCheckAngles = 32;
+
+// Below this a ride's mean cadence is a crawl, not cycling: a start failure.
+inline constexpr double kCyclingRpm = 5.0;
+
+// The mean of per-start cadences with a start failure (below kCyclingRpm) as 0: the score
+// of a pattern ridden from several start angles.
+double cyclingMean(const std::vector<double>& rpm_per_start);
+
+// `count` evenly spaced start angles, each halfway between two of a lattice of `count`
+// from 0 (3: 60, 180, 300; 6: 30, 90, ..., 330). With `count` a multiple of the
+// evaluations' start angles (evenly spaced from 0) it never rides one of their starts.
+std::vector<double> checkStartAngles(int count);
+
+// Two patterns' rides from the same start angles (mean cadence after start-up, one entry
+// per angle) compared. A ride below kCyclingRpm is a start failure: the pattern did not get
+// the rider cycling from that angle, and its cadence counts as 0 (a rider who stalls rides
+// nowhere), so a pattern that stalls from some angles can neither hide behind a wide spread
+// nor be a tie.
+struct RepeatComparison {
+  double model_based_rpm = 0.0;  // mean over the angles, start failures as 0
+  double fine_tuned_rpm = 0.0;
+  // the larger of the two patterns' ranges (max - min) over the angles it started from:
+  // how much a ride of the same cycling pattern varies by where it starts
+  double spread_rpm = 0.0;
+  double gain_rpm = 0.0;               // fine_tuned_rpm - model_based_rpm
+  double gain_percent = 0.0;           // 100 (ft / mb - 1); 0 when mb < kCyclingRpm
+  int model_based_start_failures = 0;  // rides below kCyclingRpm
+  int fine_tuned_start_failures = 0;
+  // start angles the model-based pattern started from and the fine-tuned one did not
+  int new_start_failures = 0;
+  bool comparable = false;  // either pattern cycles (mean >= kCyclingRpm)
+  // comparable, no new start failure and gain_rpm > spread_rpm
+  bool win = false;
+  // comparable and a new start failure or -gain_rpm > spread_rpm
+  bool loss = false;
+};
+// The comparison of equally long, non-empty lists of per-start-angle cadences.
+RepeatComparison compareRepeats(const std::vector<double>& model_based_rpm,
+                                const std::vector<double>& fine_tuned_rpm);
+
+// The check's verdict on its rides (per angle): may the fine-tuned pattern be delivered?
+// Yes unless it loses them (compareRepeats: a new start failure, or slower beyond the
+// spread); a start gained counts.
+bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
+                                 const std::vector<double>& fine_tuned_rpm);
+
+// The check as ridden: per angle, the model-based then the fine-tuned pattern, each after
+// the evaluations' rest, for options.start_check_s.
+struct StartCheck {
+  double ride_s = 0.0;
+  std::vector<double> start_deg;
+  std::vector<double> model_based_rpm, fine_tuned_rpm;  // per start angle
+  std::vector<session::Recording> model_based_rides, fine_tuned_rides;
+  RepeatComparison comparison;
+  bool delivers_fine_tuned = true;  // startCheckDeliversFineTuned on the rides
+};
+
+// One line for people: "start check (10-s rides from 60, 180, 300 deg): the fine-tuned
+// pattern did not start the rider from 180 deg, where the model-based one did; the
+// model-based pattern is recommended".
+std::string describeStartCheck(const StartCheck& check);
+
+}  // namespace fes::pipeline

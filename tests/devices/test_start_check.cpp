@@ -1,0 +1,139 @@
+// The product's start check (engine/pipeline/start_check.h) on the rider "model": noise-free
+// and without fatigue, so the same pattern rides the same from the same angle and a
+// difference between the two patterns' rides is the patterns'. Rides are the default 10 s
+// from 60, 180 and 300 deg, each after the evaluation's rest.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../support/shipped_resources.h"
+#include "pipeline/pipeline.h"
+#include "pipeline/start_check.h"
+#include "virtual_rig/virtual_rig.h"
+
+namespace {
+
+using namespace fes;
+
+std::unique_ptr<devices::VirtualRig> modelRider() {
+  auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "model", {},
+                                         devices::limitsFromSettings({}, "default").value());
+  EXPECT_TRUE(rig) << rig.error();
+  return std::move(rig).value();
+}
+
+pipeline::PipelineOptions checkOptions() {
+  pipeline::PipelineOptions options;
+  options.muscles = 2;
+  return options;
+}
+
+// A pattern that cannot move anybody: both muscles on for 4 deg at 2 % intensity.
+Pattern tooWeakToStart() {
+  Pattern p;
+  p.name = "too weak";
+  p.muscles = {{MuscleGroup::quadriceps, 300.0, 304.0, 0.02},
+               {MuscleGroup::hamstrings, 100.0, 104.0, 0.02}};
+  return p;
+}
+
+double circularGap(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), 360.0);
+  return std::min(d, 360.0 - d);
+}
+
+TEST(StartCheck, AnglesLieHalfwayBetweenTheEvaluationsStarts) {
+  EXPECT_EQ(pipeline::checkStartAngles(3), (std::vector<double>{60.0, 180.0, 300.0}));
+  EXPECT_EQ(pipeline::checkStartAngles(1), (std::vector<double>{180.0}));
+  const std::vector<double> six = pipeline::checkStartAngles(6);
+  ASSERT_EQ(six.size(), 6u);
+  EXPECT_DOUBLE_EQ(six.front(), 30.0);
+  EXPECT_DOUBLE_EQ(six.back(), 330.0);
+}
+
+TEST(StartCheck, ThePatternAgainstItselfRidesTheSameAndIsAllowed) {
+  auto rig = modelRider();
+  const Pattern shipped = fes::testing::shippedDefaultPattern();
+  const auto check = pipeline::runStartCheck(*rig, checkOptions(), shipped, shipped);
+  ASSERT_TRUE(check) << check.error();
+  ASSERT_EQ(check->start_deg, (std::vector<double>{60.0, 180.0, 300.0}));
+  ASSERT_EQ(check->model_based_rides.size(), 3u);
+  ASSERT_EQ(check->fine_tuned_rides.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    // a noise-free rider without fatigue rides the same pattern the same, to the bit
+    EXPECT_EQ(check->model_based_rpm[k], check->fine_tuned_rpm[k]) << k;
+    EXPECT_GE(check->model_based_rpm[k], pipeline::kCyclingRpm) << "the shipped pattern starts "
+                                                                   "the model from "
+                                                                << check->start_deg[k];
+    const auto& samples = check->model_based_rides[k].samples;
+    ASSERT_FALSE(samples.empty());
+    EXPECT_LT(circularGap(samples.front().crank_angle_deg, check->start_deg[k]), 2.0) << k;
+    EXPECT_NEAR(samples.back().time_s, 10.0, 0.03) << k;
+    EXPECT_EQ(check->model_based_rides[k].session,
+              "start check from " + std::to_string(static_cast<int>(check->start_deg[k])) +
+                  " deg: model_based");
+  }
+  EXPECT_EQ(check->comparison.new_start_failures, 0);
+  EXPECT_DOUBLE_EQ(check->comparison.gain_rpm, 0.0);
+  EXPECT_TRUE(check->delivers_fine_tuned);
+  EXPECT_NE(pipeline::describeStartCheck(check.value()).find("may be recommended"), std::string::npos);
+}
+
+TEST(StartCheck, APatternThatStartsTheRiderFromNoAngleIsRuledOut) {
+  auto rig = modelRider();
+  const Pattern shipped = fes::testing::shippedDefaultPattern();
+  const auto check = pipeline::runStartCheck(*rig, checkOptions(), shipped, tooWeakToStart());
+  ASSERT_TRUE(check) << check.error();
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_GE(check->model_based_rpm[k], pipeline::kCyclingRpm) << k;
+    EXPECT_LT(check->fine_tuned_rpm[k], pipeline::kCyclingRpm) << k;
+  }
+  EXPECT_EQ(check->comparison.new_start_failures, 3);
+  EXPECT_TRUE(check->comparison.loss);
+  EXPECT_FALSE(check->delivers_fine_tuned);
+  const std::string text = pipeline::describeStartCheck(check.value());
+  EXPECT_NE(text.find("did not start the rider from 60, 180 and 300 deg"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("the model-based pattern is recommended"), std::string::npos) << text;
+}
+
+TEST(StartCheck, TheRecommendationLeavesOutAFineTunedPatternTheCheckRuledOut) {
+  pipeline::PipelineResult r;
+  pipeline::Evaluation mb, ft;
+  mb.label = "model_based";
+  mb.mean_rpm = 40.0;
+  ft.label = "fine_tuned";
+  ft.mean_rpm = 45.0;
+  r.evaluations = {mb, ft};
+  ASSERT_NE(pipeline::recommended(r), nullptr);
+  EXPECT_EQ(pipeline::recommended(r)->label, "fine_tuned") << "no check: the faster";
+  pipeline::StartCheck check;
+  check.delivers_fine_tuned = true;
+  r.start_check = check;
+  EXPECT_EQ(pipeline::recommended(r)->label, "fine_tuned") << "allowed: the faster";
+  r.start_check->delivers_fine_tuned = false;
+  EXPECT_EQ(pipeline::recommended(r)->label, "model_based") << "ruled out, however fast";
+  r.evaluations[1].mean_rpm = 30.0;
+  r.start_check->delivers_fine_tuned = true;
+  EXPECT_EQ(pipeline::recommended(r)->label, "model_based") << "allowed but slower";
+}
+
+TEST(StartCheck, OptionsOutsideTheirRangeAreRefusedByName) {
+  pipeline::PipelineOptions options = checkOptions();
+  options.start_check_angles = -1;
+  EXPECT_EQ(pipeline::validatePipelineOptions(options),
+            "pipeline: start_check_angles must be in [0, 32], got -1");
+  options.start_check_angles = 33;
+  EXPECT_EQ(pipeline::validatePipelineOptions(options),
+            "pipeline: start_check_angles must be in [0, 32], got 33");
+  options.start_check_angles = 0;
+  EXPECT_EQ(pipeline::validatePipelineOptions(options), "");
+  options.start_check_s = 4.0;
+  EXPECT_EQ(pipeline::validatePipelineOptions(options),
+            "pipeline: start_check_s must be in [5, 60] s");
+  EXPECT_FALSE(pipeline::startCheckApplies(checkOptions(), Pattern{}))
+      << "no fine-tuned pattern, nothing to check";
+  EXPECT_TRUE(pipeline::startCheckApplies(checkOptions(), tooWeakToStart()));
+}
+
+}  // namespace
