@@ -390,6 +390,13 @@ int runHeadlessCommand(const QStringList& arguments) {
   const QCommandLineOption out_opt("out", "Output folder.", "DIR", "fescycle-report");
   const QCommandLineOption evaluation_opt("evaluation-seconds",
                                           "Length of each evaluation, 5-600 s.", "S", "30");
+  const QCommandLineOption start_check_opt(
+      "start-check-angles",
+      "The start check after the evaluations: both patterns ride 10 s from this many crank "
+      "angles (3: 60, 180 and 300 deg), and a fine-tuned pattern that does not start the rider "
+      "where the model-based one does, or rides slower beyond the rides' spread, is not "
+      "recommended. 0-32; 0 = no check (on a real rig each ride takes a 5-min rest).",
+      "N", "3");
   const QCommandLineOption svg_only_opt("no-png", "Write the plots as SVG only.");
   const QCommandLineOption emg_opt("emg",
                                    "EMG recording (fescycle emg format): its pattern is "
@@ -406,8 +413,8 @@ int runHeadlessCommand(const QStringList& arguments) {
       "FILE");
   const PipelineCliOptions method;
   parser.addOptions({headless_opt, setup_opt, muscles_opt, seed_opt, cyclist_opt, out_opt,
-                     evaluation_opt, svg_only_opt, emg_opt, devices_opt, domain_opt,
-                     dds_profile_opt});
+                     evaluation_opt, start_check_opt, svg_only_opt, emg_opt, devices_opt,
+                     domain_opt, dds_profile_opt});
   parser.addOptions(method.all());
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
 
@@ -420,6 +427,12 @@ int runHeadlessCommand(const QStringList& arguments) {
   if (!parseBoundedNumber(parser.value(evaluation_opt), 5.0, 600.0, &options.evaluation_s)) {
     return invalid("--evaluation-seconds = " + parser.value(evaluation_opt).toStdString() +
                    " is outside the allowed range [5, 600] s");
+  }
+  if (!parseBoundedInteger(parser.value(start_check_opt), 0, pipeline::kMaxStartCheckAngles,
+                           &options.start_check_angles)) {
+    return invalid("--start-check-angles = " + parser.value(start_check_opt).toStdString() +
+                   " is outside the allowed range [0, " +
+                   std::to_string(pipeline::kMaxStartCheckAngles) + "]");
   }
   const std::string setup_path = parser.value(setup_opt).toStdString();
   const auto setup = loadSetup(setup_path);

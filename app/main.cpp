@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
            "       fescycle [--headless [--setup FILE] [--muscles 2|3] [--seed N] "
            "[--beta B] [--finetune-beta B] [--cyclist PROFILE|SEED] [--out DIR] [--emg FILE.csv] "
            "[--assisted-start] [--max-episodes N] [--finetune-steps N] [--cql-weight W] "
-           "[--return-steps M] [--evaluation-seconds S] [--no-png]]\n"
+           "[--return-steps M] [--evaluation-seconds S] [--start-check-angles N] [--no-png]]\n"
            "       fescycle simulate --setup FILE --pattern FILE --seconds T "
            "[--start-deg A] [--json] [--trace FILE.csv] [--cyclist PROFILE|SEED [--interval S]]\n"
            "       fescycle train [--setup FILE] [--muscles 2|3] [--seed N] [--beta B] "

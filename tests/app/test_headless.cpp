@@ -250,6 +250,11 @@ TEST(HeadlessInput, InvalidArgumentsExitWithTwoAndWriteNothing) {
   EXPECT_EQ(run("--headless --seed -1" + o).exit_code, 2);
   EXPECT_EQ(run("--headless --finetune-steps 5" + o).exit_code, 2);
   EXPECT_EQ(run("--headless --evaluation-seconds 1000" + o).exit_code, 2);
+  r = run("--headless --start-check-angles 33" + o);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--start-check-angles = 33 is outside the allowed range [0, 32]"),
+            std::string::npos)
+      << r.err;
   r = run("--headless --setup /nonexistent/setup.json" + o);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/nonexistent/setup.json"), std::string::npos) << r.err;

@@ -30,21 +30,27 @@ QString anglesText(const std::vector<double>& angles) {
   return parts.join(QStringLiteral(", ")) + QWizardPage::tr(" and ") + last;
 }
 
-QString rpmList(const std::vector<double>& rpm) {
-  QStringList parts;
-  for (const double x : rpm) parts << QString::number(x, 'f', 1);
-  return parts.join(QStringLiteral(" / "));
-}
-
-// The start check's rides and what they mean for the recommendation, for the rider.
+// The start check's rides as a small table (start angle, each pattern's cadence), then
+// what they mean for the recommendation, for the rider.
 QString startCheckText(const pipeline::StartCheck& check) {
-  QString text = QWizardPage::tr(
-                     "<b>Start check</b> (%1-s rides from %2): model-based %3 RPM, "
-                     "fine-tuned %4 RPM.")
-                     .arg(check.ride_s, 0, 'f', 0)
-                     .arg(anglesText(check.start_deg))
-                     .arg(rpmList(check.model_based_rpm))
-                     .arg(rpmList(check.fine_tuned_rpm));
+  QString text = QWizardPage::tr("<b>Start check</b> (%1-s rides from each angle):")
+                     .arg(check.ride_s, 0, 'f', 0);
+  text += QStringLiteral("<table cellspacing=\"0\" cellpadding=\"2\"><tr><th align=\"left\">") +
+          QWizardPage::tr("start") + QStringLiteral("</th><th align=\"right\">") +
+          QWizardPage::tr("model-based") + QStringLiteral("</th><th align=\"right\">") +
+          QWizardPage::tr("fine-tuned") + QStringLiteral("</th></tr>");
+  for (std::size_t k = 0; k < check.start_deg.size(); ++k) {
+    auto cell = [](double rpm) {
+      return rpm >= pipeline::kCyclingRpm ? QWizardPage::tr("%1 RPM").arg(rpm, 0, 'f', 1)
+                                          : QWizardPage::tr("did not start");
+    };
+    text += QStringLiteral(
+                "<tr><td>%1°</td><td align=\"right\">%2</td><td "
+                "align=\"right\">%3</td></tr>")
+                .arg(check.start_deg[k], 0, 'f', 0)
+                .arg(cell(check.model_based_rpm[k]), cell(check.fine_tuned_rpm[k]));
+  }
+  text += QStringLiteral("</table>");
   const pipeline::RepeatComparison& c = check.comparison;
   if (c.new_start_failures > 0) {
     std::vector<double> lost;
@@ -64,7 +70,7 @@ QString startCheckText(const pipeline::StartCheck& check) {
                       "differ among themselves (%1 RPM), so it is not recommended.")
                       .arg(c.spread_rpm, 0, 'f', 1);
   } else if (!c.comparable) {
-    text += " " + QWizardPage::tr("Neither pattern got you going in these rides.");
+    text += QWizardPage::tr("Neither pattern got you going in these rides.");
   } else {
     text += " " + QWizardPage::tr(
                       "The fine-tuned pattern got you going from every angle the "
@@ -84,7 +90,8 @@ ComparePage::ComparePage(WizardState& state, QWidget* parent) : WizardPage(state
   setTitle(tr("Compare and export"));
   setSubTitle(
       tr("Both patterns are ridden for the same time on a rested rider; the faster "
-         "one is suggested. Your therapist approves the pattern you use."));
+         "one is suggested, unless the fine-tuned one fails the start check. Your therapist "
+         "approves the pattern you use."));
   auto* layout = new QHBoxLayout(this);
   auto* left = new QVBoxLayout();
   dial_ = new PatternDialWidget(this);
