@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "../support/model_rider.h"
 #include "../support/shipped_resources.h"
 #include "pipeline/pipeline.h"
 #include "session/session_plan.h"
@@ -15,24 +16,13 @@
 namespace {
 
 using namespace fes;
-
-std::unique_ptr<devices::VirtualRig> modelRider() {
-  auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "model", {},
-                                         devices::limitsFromSettings({}, "default").value());
-  EXPECT_TRUE(rig) << rig.error();
-  return std::move(rig).value();
-}
+using fes::testing::modelRider;
 
 pipeline::PipelineOptions shortEvaluation() {
   pipeline::PipelineOptions method;
   method.muscles = 2;
   method.evaluation_s = 8.0;
   return method;
-}
-
-double circularGap(double a, double b) {
-  const double d = std::fmod(std::abs(a - b), 360.0);
-  return std::min(d, 360.0 - d);
 }
 
 double scoreOf(devices::VirtualRig& rig, const Pattern& p) {
@@ -80,8 +70,12 @@ TEST(RiderCeiling, RecoversADisplacedLocalOptimumAndRidesItAgainToTheSameScore) 
   EXPECT_GE(again->mean_rpm, first->search_rpm - options.min_improvement_rpm);
   // the quadriceps window sits where it did; the hamstrings' optimum is flat (measured:
   // 8 deg later costs 0.02 RPM, below the 0.1 RPM a move must gain), so it may stop short
-  EXPECT_LE(circularGap(again->pattern.muscles[0].on_deg, first->pattern.muscles[0].on_deg), 4.0);
-  EXPECT_LE(circularGap(again->pattern.muscles[1].on_deg, first->pattern.muscles[1].on_deg), 12.0);
+  EXPECT_LE(fes::testing::circularGapDeg(again->pattern.muscles[0].on_deg,
+                                         first->pattern.muscles[0].on_deg),
+            4.0);
+  EXPECT_LE(fes::testing::circularGapDeg(again->pattern.muscles[1].on_deg,
+                                         first->pattern.muscles[1].on_deg),
+            12.0);
   EXPECT_LE(again->evaluations, options.max_evaluations + 1);  // + the start pattern
 }
 

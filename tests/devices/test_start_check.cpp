@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "../support/model_rider.h"
 #include "../support/shipped_resources.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/start_check.h"
@@ -14,13 +15,7 @@
 namespace {
 
 using namespace fes;
-
-std::unique_ptr<devices::VirtualRig> modelRider() {
-  auto rig = devices::VirtualRig::create(fes::testing::shippedDefaultSetup(), "model", {},
-                                         devices::limitsFromSettings({}, "default").value());
-  EXPECT_TRUE(rig) << rig.error();
-  return std::move(rig).value();
-}
+using fes::testing::modelRider;
 
 pipeline::PipelineOptions checkOptions() {
   pipeline::PipelineOptions options;
@@ -35,11 +30,6 @@ Pattern tooWeakToStart() {
   p.muscles = {{MuscleGroup::quadriceps, 300.0, 304.0, 0.02},
                {MuscleGroup::hamstrings, 100.0, 104.0, 0.02}};
   return p;
-}
-
-double circularGap(double a, double b) {
-  const double d = std::fmod(std::abs(a - b), 360.0);
-  return std::min(d, 360.0 - d);
 }
 
 TEST(StartCheck, AnglesLieHalfwayBetweenTheEvaluationsStarts) {
@@ -67,7 +57,9 @@ TEST(StartCheck, ThePatternAgainstItselfRidesTheSameAndIsAllowed) {
                                                                 << check->start_deg[k];
     const auto& samples = check->model_based_rides[k].samples;
     ASSERT_FALSE(samples.empty());
-    EXPECT_LT(circularGap(samples.front().crank_angle_deg, check->start_deg[k]), 2.0) << k;
+    EXPECT_LT(fes::testing::circularGapDeg(samples.front().crank_angle_deg, check->start_deg[k]),
+              2.0)
+        << k;
     EXPECT_NEAR(samples.back().time_s, 10.0, 0.03) << k;
     EXPECT_EQ(check->model_based_rides[k].session,
               "start check from " + std::to_string(static_cast<int>(check->start_deg[k])) +
@@ -76,7 +68,8 @@ TEST(StartCheck, ThePatternAgainstItselfRidesTheSameAndIsAllowed) {
   EXPECT_EQ(check->comparison.new_start_failures, 0);
   EXPECT_DOUBLE_EQ(check->comparison.gain_rpm, 0.0);
   EXPECT_TRUE(check->delivers_fine_tuned);
-  EXPECT_NE(pipeline::describeStartCheck(check.value()).find("may be recommended"), std::string::npos);
+  EXPECT_NE(pipeline::describeStartCheck(check.value()).find("may be recommended"),
+            std::string::npos);
 }
 
 TEST(StartCheck, APatternThatStartsTheRiderFromNoAngleIsRuledOut) {
