@@ -127,11 +127,12 @@ struct SimToRealOptions {
   std::vector<std::uint64_t> seeds{1};
   std::vector<std::string> riders;  // specs, ridden in order for every seed
   int repeats = 3;                  // evaluations per pattern, 1-8 start angles
-  // The start check, a step the product can take before it hands over a fine-tuned
-  // pattern: both patterns ride `check_s` from each of checkStartAngles(checkAngleCount)
-  // on the rider, and the fine-tuned one is delivered unless it loses that check by the
-  // study's own rule (compareRepeats: a new start failure, or slower beyond the spread);
-  // then the rider keeps the model-based pattern. Off: the fine-tuned pattern is delivered.
+  // The start check, the method's own (pipeline/start_check.h; off here unless set, so
+  // the study can also measure the method without it): both patterns ride `check_s` from
+  // each of checkStartAngles(checkAngleCount) on the rider, and the fine-tuned one is
+  // delivered unless it loses that check (compareRepeats: a new start failure, or slower
+  // beyond the spread); then the rider keeps the model-based pattern. Off: the fine-tuned
+  // pattern is delivered.
   bool start_check = false;
   double check_s = 10.0;  // as long as a session; cadence after the first 5 s
   // check start angles, a multiple of `repeats` up to kMaxCheckAnglesPerRepeat times it
