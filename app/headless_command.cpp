@@ -394,7 +394,7 @@ int runHeadlessCommand(const QStringList& arguments) {
       "start-check-angles",
       "The start check after the evaluations: both patterns ride 10 s from this many crank "
       "angles (3: 60, 180 and 300 deg), and a fine-tuned pattern that does not start the rider "
-      "where the model-based one does, or rides slower beyond the rides' spread, is not "
+      "where the model-based one does is not "
       "recommended. 0-32; 0 = no check (on a real rig each ride takes a 5-min rest).",
       "N", "3");
   const QCommandLineOption svg_only_opt("no-png", "Write the plots as SVG only.");

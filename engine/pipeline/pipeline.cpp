@@ -120,7 +120,7 @@ std::optional<double> fineTuningGainPercent(const PipelineResult& result,
 
 const Evaluation* recommended(const PipelineResult& result) {
   const Evaluation* best = nullptr;
-  const bool fine_tuned_ruled_out = result.start_check && !result.start_check->delivers_fine_tuned;
+  const bool fine_tuned_ruled_out = result.start_check && !result.start_check->allows_fine_tuned;
   for (const Evaluation& e : result.evaluations) {
     if (fine_tuned_ruled_out && e.label == "fine_tuned") continue;
     if (!best || e.mean_rpm > best->mean_rpm) best = &e;
@@ -321,9 +321,7 @@ Result<StartCheck> runStartCheck(session::SessionRig& rig, const PipelineOptions
     check.model_based_rides.push_back(std::move(mb_ride.recording));
     check.fine_tuned_rides.push_back(std::move(ft_ride.recording));
   }
-  check.comparison = compareRepeats(check.model_based_rpm, check.fine_tuned_rpm);
-  check.delivers_fine_tuned =
-      startCheckDeliversFineTuned(check.model_based_rpm, check.fine_tuned_rpm);
+  judgeStartCheck(&check);
   return check;
 }
 

@@ -48,7 +48,8 @@ struct PipelineOptions {
   double evaluation_start_crank_deg = 0.0;
   // The start check after the evaluations (start_check.h): both patterns ride
   // start_check_s from each of checkStartAngles(start_check_angles), each after
-  // evaluation_rest_s, and a fine-tuned pattern that loses is not recommended. 3 angles
+  // evaluation_rest_s, and a fine-tuned pattern that does not start the rider from an angle the
+  // model-based one does is not recommended. 3 angles
   // (60, 180, 300 deg) is what the sim-to-real study measured; 0 = no check.
   int start_check_angles = 3;
   double start_check_s = 10.0;  // as long as a session; cadence after the first 5 s

@@ -79,6 +79,11 @@ bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
   return !compareRepeats(model_based_rpm, fine_tuned_rpm).loss;
 }
 
+void judgeStartCheck(StartCheck* check) {
+  check->comparison = compareRepeats(check->model_based_rpm, check->fine_tuned_rpm);
+  check->allows_fine_tuned = check->comparison.new_start_failures == 0;
+}
+
 std::string describeStartCheck(const StartCheck& check) {
   char head[96];
   std::snprintf(head, sizeof head, "start check (%.0f-s rides from %s): ", check.ride_s,
@@ -107,8 +112,8 @@ std::string describeStartCheck(const StartCheck& check) {
       text += ", and started the rider from more angles";
     }
   }
-  text += check.delivers_fine_tuned ? "; the fine-tuned pattern may be recommended"
-                                    : "; the model-based pattern is recommended";
+  text += check.allows_fine_tuned ? "; the fine-tuned pattern may be recommended"
+                                  : "; the model-based pattern is recommended";
   return text;
 }
 

@@ -2,10 +2,9 @@
 // The start check (CQL.md, "Start failures and the start check"): before the fine-tuned
 // pattern is recommended, both patterns ride short rides from crank angles the 30-s
 // evaluation does not start from. A fine-tuned pattern that does not get the rider going
-// from an angle the model-based one does, or rides slower beyond the rides' own spread,
-// is ruled out: a home cyclist alone cannot push the crank past a dead spot, and one ride
-// from 0 deg cannot see that. The sim-to-real study (study/sim_to_real.h) measures the
-// method with the same rides and the same rule.
+// from an angle the model-based one does is ruled out: a home cyclist alone cannot push the crank
+// past a dead spot, and one ride from 0 deg cannot see that. The sim-to-real study
+// (study/sim_to_real.h) measures the method with the same rides and the same rule.
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,24 +57,37 @@ struct RepeatComparison {
 RepeatComparison compareRepeats(const std::vector<double>& model_based_rpm,
                                 const std::vector<double>& fine_tuned_rpm);
 
-// The check's verdict on its rides (per angle): may the fine-tuned pattern be delivered?
-// Yes unless it loses them (compareRepeats: a new start failure, or slower beyond the
-// spread); a start gained counts.
+// The sim-to-real study's delivery rule on the check's rides (per angle), where no
+// evaluation decides: deliver the fine-tuned pattern? Yes unless it loses them (compareRepeats: a
+// new start failure, or slower beyond the spread); a start gained counts.
 bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
                                  const std::vector<double>& fine_tuned_rpm);
 
 // The check as ridden: per angle, the model-based then the fine-tuned pattern, each after
-// the evaluations' rest, for options.start_check_s.
+// the evaluations' rest, for options.start_check_s. What it decides in the product: the
+// fine-tuned pattern may be recommended only when it started the rider from every check
+// angle the model-based one did. Its cadence is the 30-s evaluation's to judge (the
+// recommendation is the faster evaluation): a 10-s ride measured after 5 s sees the first
+// seconds of cycling, where acceleration counts more than the steady cadence (CQL.md,
+// "Fifth pass"), and its spread between angles can be a few tenths of an RPM, so "slower
+// beyond the spread" there refused a fine-tuned pattern that won its evaluations by 7 %
+// ("Sixth pass"). The sim-to-real study's delivery rule (startCheckDeliversFineTuned) has
+// no evaluation to lean on and keeps both criteria.
 struct StartCheck {
   double ride_s = 0.0;
   std::vector<double> start_deg;
   std::vector<double> model_based_rpm, fine_tuned_rpm;  // per start angle
   std::vector<session::Recording> model_based_rides, fine_tuned_rides;
   RepeatComparison comparison;
-  bool delivers_fine_tuned = true;  // startCheckDeliversFineTuned on the rides
+  // no new start failure (comparison.new_start_failures == 0): the product may recommend
+  // the fine-tuned pattern
+  bool allows_fine_tuned = true;
 };
 
-// One line for people: "start check (10-s rides from 60, 180, 300 deg): the fine-tuned
+// comparison and allows_fine_tuned of the rides' cadences (per check angle)
+void judgeStartCheck(StartCheck* check);
+
+// One line for people: "start check (10-s rides from 60, 180 and 300 deg): the fine-tuned
 // pattern did not start the rider from 180 deg, where the model-based one did; the
 // model-based pattern is recommended".
 std::string describeStartCheck(const StartCheck& check);

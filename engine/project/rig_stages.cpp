@@ -250,7 +250,7 @@ Result<StageOutcome> evaluationStage(RiderProject& project, store::RowId run,
     if (!ridden) return Error{ridden.error()};
     check = std::move(ridden).value();
     summary +=
-        check->delivers_fine_tuned ? "; start check passed" : "; start check: fine-tuned ruled out";
+        check->allows_fine_tuned ? "; start check passed" : "; start check: fine-tuned ruled out";
   }
   if (cancelled(context)) return cancelledOutcome(at);
   const store::RigSnapshot after_check{rig.describe(), rig.saveState()};

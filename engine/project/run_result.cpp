@@ -172,9 +172,7 @@ Result<pipeline::PipelineResult> loadRunResult(const RiderProject& project, stor
                    " model-based and " + std::to_string(check.fine_tuned_rpm.size()) +
                    " fine-tuned rides"};
     }
-    check.comparison = pipeline::compareRepeats(check.model_based_rpm, check.fine_tuned_rpm);
-    check.delivers_fine_tuned =
-        pipeline::startCheckDeliversFineTuned(check.model_based_rpm, check.fine_tuned_rpm);
+    pipeline::judgeStartCheck(&check);
     r.start_check = std::move(check);
   }
   r.timings.train_s = rows.train_s;

@@ -61,7 +61,9 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
       rider.check_start_deg = r->start_check->start_deg;
       rider.check_model_based_rpm = r->start_check->model_based_rpm;
       rider.check_fine_tuned_rpm = r->start_check->fine_tuned_rpm;
-      rider.delivered_fine_tuned = r->start_check->delivers_fine_tuned;
+      // the study's own delivery rule on the check rides (no loss, cadence included)
+      rider.delivered_fine_tuned =
+          startCheckDeliversFineTuned(rider.check_model_based_rpm, rider.check_fine_tuned_rpm);
     }
   }
   rider.start_deg = evaluationStartAngles(repeats);

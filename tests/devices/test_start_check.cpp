@@ -67,7 +67,7 @@ TEST(StartCheck, ThePatternAgainstItselfRidesTheSameAndIsAllowed) {
   }
   EXPECT_EQ(check->comparison.new_start_failures, 0);
   EXPECT_DOUBLE_EQ(check->comparison.gain_rpm, 0.0);
-  EXPECT_TRUE(check->delivers_fine_tuned);
+  EXPECT_TRUE(check->allows_fine_tuned);
   EXPECT_NE(pipeline::describeStartCheck(check.value()).find("may be recommended"),
             std::string::npos);
 }
@@ -83,11 +83,33 @@ TEST(StartCheck, APatternThatStartsTheRiderFromNoAngleIsRuledOut) {
   }
   EXPECT_EQ(check->comparison.new_start_failures, 3);
   EXPECT_TRUE(check->comparison.loss);
-  EXPECT_FALSE(check->delivers_fine_tuned);
+  EXPECT_FALSE(check->allows_fine_tuned);
   const std::string text = pipeline::describeStartCheck(check.value());
   EXPECT_NE(text.find("did not start the rider from 60, 180 and 300 deg"), std::string::npos)
       << text;
   EXPECT_NE(text.find("the model-based pattern is recommended"), std::string::npos) << text;
+}
+
+// The check judges starts; cadence is the 30-s evaluation's. A weaker copy of the pattern
+// starts the rider from every angle but rides slower from each: the product may still
+// recommend it (if it rode faster in the evaluation, which it would not), while the study's
+// delivery rule, which has no evaluation to lean on, counts it a loss.
+TEST(StartCheck, ASlowerPatternThatStartsTheRiderIsLeftToTheEvaluation) {
+  auto rig = modelRider();
+  const Pattern shipped = fes::testing::shippedDefaultPattern();
+  Pattern weaker = shipped;
+  for (auto& w : weaker.muscles) w.intensity *= 0.8;
+  const auto check = pipeline::runStartCheck(*rig, checkOptions(), shipped, weaker);
+  ASSERT_TRUE(check) << check.error();
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_GE(check->fine_tuned_rpm[k], pipeline::kCyclingRpm) << k;
+    EXPECT_LT(check->fine_tuned_rpm[k], check->model_based_rpm[k]) << k;
+  }
+  EXPECT_EQ(check->comparison.new_start_failures, 0);
+  EXPECT_TRUE(check->comparison.loss) << "slower beyond the spread of a noise-free rider";
+  EXPECT_TRUE(check->allows_fine_tuned);
+  EXPECT_FALSE(
+      pipeline::startCheckDeliversFineTuned(check->model_based_rpm, check->fine_tuned_rpm));
 }
 
 TEST(StartCheck, TheRecommendationLeavesOutAFineTunedPatternTheCheckRuledOut) {
@@ -101,13 +123,13 @@ TEST(StartCheck, TheRecommendationLeavesOutAFineTunedPatternTheCheckRuledOut) {
   ASSERT_NE(pipeline::recommended(r), nullptr);
   EXPECT_EQ(pipeline::recommended(r)->label, "fine_tuned") << "no check: the faster";
   pipeline::StartCheck check;
-  check.delivers_fine_tuned = true;
+  check.allows_fine_tuned = true;
   r.start_check = check;
   EXPECT_EQ(pipeline::recommended(r)->label, "fine_tuned") << "allowed: the faster";
-  r.start_check->delivers_fine_tuned = false;
+  r.start_check->allows_fine_tuned = false;
   EXPECT_EQ(pipeline::recommended(r)->label, "model_based") << "ruled out, however fast";
   r.evaluations[1].mean_rpm = 30.0;
-  r.start_check->delivers_fine_tuned = true;
+  r.start_check->allows_fine_tuned = true;
   EXPECT_EQ(pipeline::recommended(r)->label, "model_based") << "allowed but slower";
 }
 

@@ -103,7 +103,8 @@ inline void expectSameResultToTheBit(const pipeline::PipelineResult& a,
       expectSameRecording(x.model_based_rides[k], y.model_based_rides[k]);
       expectSameRecording(x.fine_tuned_rides[k], y.fine_tuned_rides[k]);
     }
-    EXPECT_EQ(x.delivers_fine_tuned, y.delivers_fine_tuned);
+    EXPECT_EQ(x.allows_fine_tuned, y.allows_fine_tuned);
+    EXPECT_EQ(x.comparison.new_start_failures, y.comparison.new_start_failures);
   }
 }
 

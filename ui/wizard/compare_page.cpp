@@ -64,11 +64,6 @@ QString startCheckText(const pipeline::StartCheck& check) {
                       "The fine-tuned pattern did not get you going from %1, where "
                       "the model-based one did, so it is not recommended.")
                       .arg(anglesText(lost));
-  } else if (!check.delivers_fine_tuned) {
-    text += " " + QWizardPage::tr(
-                      "The fine-tuned pattern rode slower by more than the rides "
-                      "differ among themselves (%1 RPM), so it is not recommended.")
-                      .arg(c.spread_rpm, 0, 'f', 1);
   } else if (!c.comparable) {
     text += QWizardPage::tr("Neither pattern got you going in these rides.");
   } else {
