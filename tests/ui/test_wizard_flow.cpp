@@ -9,6 +9,7 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QLabel>
 #include <QProcess>
 #include <QRadioButton>
 #include <QTableWidget>
@@ -134,6 +135,15 @@ void TestWizardFlow::newRiderByKeyboardMatchesTheStages() {
   const QStringList files = w->comparePage()->exportAll();
   QCOMPARE(files.size(), 4);
   for (const QString& f : files) QVERIFY2(QFileInfo(f).size() > 0, qPrintable(f));
+  // the start check is on the page: its three angles and what they mean for the advice
+  QString shown;
+  for (const QLabel* label : w->comparePage()->findChildren<QLabel*>()) {
+    if (label->text().contains("Start check")) shown = label->text();
+  }
+  for (const char* angle : {"60°", "180°", "300°"}) {
+    QVERIFY2(shown.contains(QString::fromUtf8(angle)), qPrintable(shown));
+  }
+  QVERIFY2(shown.contains("Recommended: "), qPrintable(shown));
 
   // the project, read back, against the stages called directly
   const auto setup = w->state().setup();
@@ -155,6 +165,10 @@ void TestWizardFlow::newRiderByKeyboardMatchesTheStages() {
   for (size_t k = 0; k < wizard.evaluations.size(); ++k) {
     QCOMPARE(wizard.evaluations[k].mean_rpm, reference.evaluations[k].mean_rpm);
   }
+  QVERIFY(wizard.start_check && reference.start_check);
+  QCOMPARE(wizard.start_check->start_deg, (std::vector<double>{60.0, 180.0, 300.0}));
+  QCOMPARE(wizard.start_check->model_based_rpm, reference.start_check->model_based_rpm);
+  QCOMPARE(wizard.start_check->fine_tuned_rpm, reference.start_check->fine_tuned_rpm);
 
   // and the built `fescycle --headless` on the same budget and seed, when it is beside us
   // (build/<preset>/app/fescycle for build/<preset>/tests/ui/test_wizard_flow)

@@ -6,6 +6,7 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QVBoxLayout>
+#include <cmath>
 
 #include "plot/pattern_dial.h"
 #include "wizard/pattern_text.h"
@@ -220,6 +221,20 @@ void ComparePage::showResult() {
                "model-based one does is not recommended.")
                 .arg(settings->options.start_check_s)
                 .arg(anglesText(pipeline::checkStartAngles(settings->options.start_check_angles)));
+      }
+      if (settings) {
+        // a person rests for real before every ride: say how long the step takes
+        const pipeline::PipelineOptions& o = settings->options;
+        const int evaluations = o.emg_pattern ? 3 : 2;
+        const int checks = 2 * o.start_check_angles;
+        const double minutes = (evaluations * (o.evaluation_rest_s + o.evaluation_s) +
+                                checks * (o.evaluation_rest_s + o.start_check_s)) /
+                               60.0;
+        text += " " + tr("On a real rig that is %1 rides, each after a %2-min rest: about "
+                         "%3 min. The virtual cyclist rests at once.")
+                          .arg(evaluations + checks)
+                          .arg(o.evaluation_rest_s / 60.0, 0, 'f', 0)
+                          .arg(std::lround(minutes));
       }
       summary_->setText(text);
     }
