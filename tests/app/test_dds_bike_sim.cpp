@@ -231,8 +231,9 @@ TEST_F(DdsBikeSim, AStalledCrankStreamStopsStimulationThroughTheSafetyLayer) {
     const double stall_ms = (latched_s - last_arrival_s) * 1000.0;
     const double off_ms = (off_s - last_arrival_s) * 1000.0;
     std::printf(
-        "[ measured ] attempt %d: crank stall -> safety layer stopped %.1f ms, bike status off "
-        "%.1f ms (goal <= 100 ms), newest sample at %.3f s\n",
+        "[ measured ] attempt %d: crank stall -> safety layer stopped %.1f ms (goal <= 125 ms: "
+        "the 100-ms stale timeout + one 25-ms update), bike status off %.1f ms, newest sample "
+        "at %.3f s\n",
         attempt, stall_ms, off_ms, last_arrival_s);
     EXPECT_LT(stall_ms, 500.0);
     EXPECT_LT(off_ms, 1000.0);

@@ -362,7 +362,8 @@ void TestWizardDdsRig::bikeKilledMidSession() {
     const double stop_ms = (rec.samples.back().time_s - killed_at_s) * 1e3;
     std::printf(
         "the killed session stored: %zu samples, stop_reason \"%s\"; bike killed -> the session's "
-        "last stimulator update: %.1f ms (goal <= 100 ms)\n",
+        "last stimulator update: %.1f ms (goal <= 125 ms: the 100-ms stale timeout + one "
+        "25-ms update)\n",
         rec.samples.size(), rec.stop_reason.c_str(), stop_ms);
     QVERIFY(stop_ms < 3000.0);
     QVERIFY(rec.samples.back().time_s < 9.0);  // ended early, not at its planned 10 s
