@@ -125,7 +125,7 @@ int runSimToRealStudy(const QStringList& arguments) {
   const QCommandLineOption riders_opt("riders", "Number of seeded riders, 0-100.", "N", "10");
   const QCommandLineOption first_opt("first-rider", "Seed of the first rider.", "N", "1");
   const QCommandLineOption repeats_opt(
-      "repeats", "30-s evaluations per pattern, from evenly spaced start angles, 1-8.", "N", "3");
+      "repeats", "30-s evaluations per pattern, from evenly spaced start angles, 1-24.", "N", "3");
   const QCommandLineOption out_opt("out", "Write the table as JSON.", "FILE");
   const QCommandLineOption check_opt(
       "start-check",
@@ -176,9 +176,9 @@ int runSimToRealStudy(const QStringList& arguments) {
     return invalid("--first-rider = " + parser.value(first_opt).toStdString() +
                    " is not a whole number in [0, 1e9]");
   }
-  if (!parseBoundedInteger(parser.value(repeats_opt), 1, 8, &options.repeats)) {
+  if (!parseBoundedInteger(parser.value(repeats_opt), 1, study::kMaxRepeats, &options.repeats)) {
     return invalid("--repeats = " + parser.value(repeats_opt).toStdString() +
-                   " is not a whole number in [1, 8]");
+                   " is not a whole number in [1, " + std::to_string(study::kMaxRepeats) + "]");
   }
   options.start_check = parser.isSet(check_opt);
   if (parser.isSet(check_angles_opt)) {

@@ -184,9 +184,9 @@ std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,
 
 Result<SimToRealStudy> runSimToRealStudy(const CyclingModel& model,
                                          const SimToRealOptions& options) {
-  if (options.repeats < 1 || options.repeats > 8) {
-    return Error{"sim-to-real study: repeats must be in [1, 8], got " +
-                 std::to_string(options.repeats)};
+  if (options.repeats < 1 || options.repeats > kMaxRepeats) {
+    return Error{"sim-to-real study: repeats must be in [1, " + std::to_string(kMaxRepeats) +
+                 "], got " + std::to_string(options.repeats)};
   }
   if (options.start_check && !(options.check_s >= 5.0 && options.check_s <= 60.0)) {
     return Error{"sim-to-real study: check_s must be in [5, 60] s"};

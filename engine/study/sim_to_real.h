@@ -48,6 +48,10 @@ RiderGroup riderGroupOf(const std::string& spec);
 // `repeats` start angles evenly spaced over the revolution from 0 deg (3: 0, 120, 240).
 std::vector<double> evaluationStartAngles(int repeats);
 
+// SimToRealOptions::repeats is at most this many: 24 start angles, every 15 deg, judge
+// starts from the whole crank (CQL.md, "Sixth pass").
+inline constexpr int kMaxRepeats = 24;
+
 // SimToRealOptions::check_angles is at most this many times `repeats`.
 inline constexpr int kMaxCheckAnglesPerRepeat = 4;
 
@@ -126,7 +130,7 @@ struct SimToRealOptions {
   pipeline::PipelineOptions method;  // its seed is replaced by each of `seeds`
   std::vector<std::uint64_t> seeds{1};
   std::vector<std::string> riders;  // specs, ridden in order for every seed
-  int repeats = 3;                  // evaluations per pattern, 1-8 start angles
+  int repeats = 3;                  // evaluations per pattern, 1-kMaxRepeats start angles
   // The start check, the method's own (pipeline/start_check.h; off here unless set, so
   // the study can also measure the method without it): both patterns ride `check_s` from
   // each of checkStartAngles(checkAngleCount) on the rider, and the fine-tuned one is

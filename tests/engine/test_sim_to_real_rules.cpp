@@ -220,7 +220,11 @@ TEST(SimToRealStudyRules, InvalidOptionsAreRefusedBeforeAnyTraining) {
   o.repeats = 0;
   auto r = fes::study::runSimToRealStudy(model.value(), o);
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().find("repeats must be in [1, 8]"), std::string::npos) << r.error();
+  EXPECT_NE(r.error().find("repeats must be in [1, 24]"), std::string::npos) << r.error();
+  o.repeats = 25;
+  r = fes::study::runSimToRealStudy(model.value(), o);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().find("repeats must be in [1, 24], got 25"), std::string::npos) << r.error();
   o.repeats = 3;
   o.start_check = true;
   o.check_s = 2.0;  // too short to see the rider past start-up
