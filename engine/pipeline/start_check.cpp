@@ -7,13 +7,11 @@
 namespace fes::pipeline {
 namespace {
 
-bool starts(double rpm) { return rpm >= kCyclingRpm; }
-
 // max - min over the rides that started (0 with fewer than two)
 double startedRange(const std::vector<double>& rpm) {
   std::vector<double> started;
   for (double x : rpm) {
-    if (starts(x)) started.push_back(x);
+    if (startsCycling(x)) started.push_back(x);
   }
   if (started.empty()) return 0.0;
   const auto [lo, hi] = std::minmax_element(started.begin(), started.end());
@@ -35,7 +33,7 @@ std::string degrees(const std::vector<double>& angles) {
 
 double cyclingMean(const std::vector<double>& rpm_per_start) {
   double sum = 0.0;
-  for (double x : rpm_per_start) sum += starts(x) ? x : 0.0;
+  for (double x : rpm_per_start) sum += startsCycling(x) ? x : 0.0;
   return rpm_per_start.empty() ? 0.0 : sum / static_cast<double>(rpm_per_start.size());
 }
 
@@ -53,14 +51,15 @@ RepeatComparison compareRepeats(const std::vector<double>& model_based_rpm,
   c.spread_rpm = std::max(startedRange(model_based_rpm), startedRange(fine_tuned_rpm));
   c.gain_rpm = c.fine_tuned_rpm - c.model_based_rpm;
   c.gain_percent =
-      starts(c.model_based_rpm) ? 100.0 * (c.fine_tuned_rpm / c.model_based_rpm - 1.0) : 0.0;
+      startsCycling(c.model_based_rpm) ? 100.0 * (c.fine_tuned_rpm / c.model_based_rpm - 1.0) : 0.0;
   const size_t n = std::min(model_based_rpm.size(), fine_tuned_rpm.size());
   for (size_t k = 0; k < n; ++k) {
-    c.model_based_start_failures += starts(model_based_rpm[k]) ? 0 : 1;
-    c.fine_tuned_start_failures += starts(fine_tuned_rpm[k]) ? 0 : 1;
-    c.new_start_failures += starts(model_based_rpm[k]) && !starts(fine_tuned_rpm[k]) ? 1 : 0;
+    c.model_based_start_failures += startsCycling(model_based_rpm[k]) ? 0 : 1;
+    c.fine_tuned_start_failures += startsCycling(fine_tuned_rpm[k]) ? 0 : 1;
+    c.new_start_failures +=
+        startsCycling(model_based_rpm[k]) && !startsCycling(fine_tuned_rpm[k]) ? 1 : 0;
   }
-  c.comparable = starts(std::max(c.model_based_rpm, c.fine_tuned_rpm));
+  c.comparable = startsCycling(std::max(c.model_based_rpm, c.fine_tuned_rpm));
   c.win = c.comparable && c.new_start_failures == 0 && c.gain_rpm > c.spread_rpm;
   c.loss = c.comparable && (c.new_start_failures > 0 || -c.gain_rpm > c.spread_rpm);
   return c;
@@ -79,6 +78,16 @@ bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
   return !compareRepeats(model_based_rpm, fine_tuned_rpm).loss;
 }
 
+std::vector<double> newStartFailureAngles(const StartCheck& check) {
+  std::vector<double> lost;
+  for (size_t k = 0; k < check.start_deg.size(); ++k) {
+    if (startsCycling(check.model_based_rpm[k]) && !startsCycling(check.fine_tuned_rpm[k])) {
+      lost.push_back(check.start_deg[k]);
+    }
+  }
+  return lost;
+}
+
 void judgeStartCheck(StartCheck* check) {
   check->comparison = compareRepeats(check->model_based_rpm, check->fine_tuned_rpm);
   check->allows_fine_tuned = check->comparison.new_start_failures == 0;
@@ -91,14 +100,8 @@ std::string describeStartCheck(const StartCheck& check) {
   const RepeatComparison& c = check.comparison;
   std::string text = head;
   if (c.new_start_failures > 0) {
-    std::vector<double> lost;
-    for (size_t k = 0; k < check.start_deg.size(); ++k) {
-      if (starts(check.model_based_rpm[k]) && !starts(check.fine_tuned_rpm[k])) {
-        lost.push_back(check.start_deg[k]);
-      }
-    }
-    text += "the fine-tuned pattern did not start the rider from " + degrees(lost) +
-            ", where the model-based one did";
+    text += "the fine-tuned pattern did not start the rider from " +
+            degrees(newStartFailureAngles(check)) + ", where the model-based one did";
   } else if (!c.comparable) {
     text += "neither pattern started the rider";
   } else {

@@ -21,6 +21,9 @@ inline constexpr int kMaxStartCheckAngles = 32;
 // Below this a ride's mean cadence is a crawl, not cycling: a start failure.
 inline constexpr double kCyclingRpm = 5.0;
 
+// A ride whose mean cadence reached kCyclingRpm: the pattern got the rider cycling.
+inline bool startsCycling(double rpm) { return rpm >= kCyclingRpm; }
+
 // The mean of per-start cadences with a start failure (below kCyclingRpm) as 0: the score
 // of a pattern ridden from several start angles.
 double cyclingMean(const std::vector<double>& rpm_per_start);
@@ -83,6 +86,10 @@ struct StartCheck {
   // the fine-tuned pattern
   bool allows_fine_tuned = true;
 };
+
+// The check angles the model-based pattern started the rider from and the fine-tuned one
+// did not (comparison.new_start_failures of them), in check order.
+std::vector<double> newStartFailureAngles(const StartCheck& check);
 
 // comparison and allows_fine_tuned of the rides' cadences (per check angle)
 void judgeStartCheck(StartCheck* check);

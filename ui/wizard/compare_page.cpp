@@ -42,7 +42,7 @@ QString startCheckText(const pipeline::StartCheck& check) {
           QWizardPage::tr("fine-tuned") + QStringLiteral("</th></tr>");
   for (std::size_t k = 0; k < check.start_deg.size(); ++k) {
     auto cell = [](double rpm) {
-      return rpm >= pipeline::kCyclingRpm ? QWizardPage::tr("%1 RPM").arg(rpm, 0, 'f', 1)
+      return pipeline::startsCycling(rpm) ? QWizardPage::tr("%1 RPM").arg(rpm, 0, 'f', 1)
                                           : QWizardPage::tr("did not start");
     };
     text += QStringLiteral(
@@ -54,23 +54,16 @@ QString startCheckText(const pipeline::StartCheck& check) {
   text += QStringLiteral("</table>");
   const pipeline::RepeatComparison& c = check.comparison;
   if (c.new_start_failures > 0) {
-    std::vector<double> lost;
-    for (std::size_t k = 0; k < check.start_deg.size(); ++k) {
-      if (check.model_based_rpm[k] >= pipeline::kCyclingRpm &&
-          check.fine_tuned_rpm[k] < pipeline::kCyclingRpm) {
-        lost.push_back(check.start_deg[k]);
-      }
-    }
-    text += " " + QWizardPage::tr(
-                      "The fine-tuned pattern did not get you going from %1, where "
-                      "the model-based one did, so it is not recommended.")
-                      .arg(anglesText(lost));
+    text += QWizardPage::tr(
+                "The fine-tuned pattern did not get you going from %1, where "
+                "the model-based one did, so it is not recommended.")
+                .arg(anglesText(pipeline::newStartFailureAngles(check)));
   } else if (!c.comparable) {
     text += QWizardPage::tr("Neither pattern got you going in these rides.");
   } else {
-    text += " " + QWizardPage::tr(
-                      "The fine-tuned pattern got you going from every angle the "
-                      "model-based one did.");
+    text += QWizardPage::tr(
+        "The fine-tuned pattern got you going from every angle the "
+        "model-based one did.");
   }
   return text;
 }
