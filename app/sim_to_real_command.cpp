@@ -183,7 +183,7 @@ int runSimToRealStudy(const QStringList& arguments) {
   options.start_check = parser.isSet(check_opt);
   if (parser.isSet(check_angles_opt)) {
     if (!options.start_check) return invalid("--check-angles needs --start-check");
-    const int r = options.repeats, most = study::kMaxCheckAnglesPerRepeat * r;
+    const int r = options.repeats, most = study::maxCheckAngles(r);
     if (!parseBoundedInteger(parser.value(check_angles_opt), r, most, &options.check_angles) ||
         options.check_angles % r != 0) {
       return invalid("--check-angles = " + parser.value(check_angles_opt).toStdString() +

@@ -21,8 +21,6 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-bool starts(double rpm) { return rpm >= kCyclingRpm; }
-
 bool cancelled(const SimToRealOptions& o) { return o.cancel && o.cancel->load(); }
 
 // Rides `rider.spec` through the method from `training`; the study's verdict on it.
@@ -97,7 +95,8 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
     rider.ceiling_wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double mb_rpm = rider.comparison.model_based_rpm;
-    rider.ceiling_gain_percent = starts(mb_rpm) ? 100.0 * (c->mean_rpm / mb_rpm - 1.0) : 0.0;
+    rider.ceiling_gain_percent =
+        pipeline::startsCycling(mb_rpm) ? 100.0 * (c->mean_rpm / mb_rpm - 1.0) : 0.0;
     rider.ceiling = std::move(c).value();
   }
   return rider;
@@ -135,6 +134,12 @@ std::vector<double> evaluationStartAngles(int repeats) {
   return angles;
 }
 
+int maxCheckAngles(int repeats) {
+  if (repeats < 1) return 0;
+  const int most = std::min(kMaxCheckAnglesPerRepeat * repeats, pipeline::kMaxStartCheckAngles);
+  return most - most % repeats;
+}
+
 int checkAngleCount(const SimToRealOptions& options) {
   return options.check_angles > 0 ? options.check_angles : options.repeats;
 }
@@ -164,7 +169,7 @@ std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,
       s.fine_tuned_start_failures += r.comparison.fine_tuned_start_failures;
       s.riders_newly_stalled += r.comparison.new_start_failures > 0 ? 1 : 0;
       s.delivered_model_based += r.delivered_fine_tuned ? 0 : 1;
-      if (r.ceiling && starts(r.comparison.model_based_rpm)) {
+      if (r.ceiling && pipeline::startsCycling(r.comparison.model_based_rpm)) {
         ceiling_gains.push_back(r.ceiling_gain_percent);
         delivered_with_ceiling.push_back(r.comparison.gain_percent);
       }
@@ -191,7 +196,7 @@ Result<SimToRealStudy> runSimToRealStudy(const CyclingModel& model,
   if (options.start_check && !(options.check_s >= 5.0 && options.check_s <= 60.0)) {
     return Error{"sim-to-real study: check_s must be in [5, 60] s"};
   }
-  const int max_check_angles = kMaxCheckAnglesPerRepeat * options.repeats;
+  const int max_check_angles = maxCheckAngles(options.repeats);
   if (options.check_angles != 0 &&
       (options.check_angles < options.repeats || options.check_angles > max_check_angles ||
        options.check_angles % options.repeats != 0)) {

@@ -55,6 +55,11 @@ inline constexpr int kMaxRepeats = 24;
 // SimToRealOptions::check_angles is at most this many times `repeats`.
 inline constexpr int kMaxCheckAnglesPerRepeat = 4;
 
+// The most check angles a study with `repeats` evaluations may ride: the largest multiple
+// of `repeats` within kMaxCheckAnglesPerRepeat times it and the method's own bound
+// (pipeline::kMaxStartCheckAngles), so a study the CLI accepts the method accepts too.
+int maxCheckAngles(int repeats);
+
 // One of the rider's ten sessions, as ridden (what the fine-tuning learned from).
 struct StudySession {
   std::string adjustment;  // e.g. "rotate -10 deg"
@@ -139,7 +144,7 @@ struct SimToRealOptions {
   // pattern is delivered.
   bool start_check = false;
   double check_s = 10.0;  // as long as a session; cadence after the first 5 s
-  // check start angles, a multiple of `repeats` up to kMaxCheckAnglesPerRepeat times it
+  // check start angles, a multiple of `repeats` up to maxCheckAngles(repeats)
   // (0: `repeats`, checkAngleCount); more angles find stalls in narrower bands of the
   // crank, at one ride per pattern and angle each
   int check_angles = 0;

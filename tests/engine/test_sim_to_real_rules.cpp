@@ -225,8 +225,22 @@ TEST(SimToRealStudyRules, InvalidOptionsAreRefusedBeforeAnyTraining) {
   r = fes::study::runSimToRealStudy(model.value(), o);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().find("repeats must be in [1, 24], got 25"), std::string::npos) << r.error();
-  o.repeats = 3;
+  // the study's check-angle bound never passes the method's own (32): with 12 repeats the
+  // multiples of 12 within 4 x 12 = 48 and 32 are 12 and 24
+  EXPECT_EQ(fes::study::maxCheckAngles(3), 12);
+  EXPECT_EQ(fes::study::maxCheckAngles(8), 32);
+  EXPECT_EQ(fes::study::maxCheckAngles(12), 24);
+  EXPECT_EQ(fes::study::maxCheckAngles(24), 24);
+  o.repeats = 12;
   o.start_check = true;
+  o.check_angles = 36;
+  r = fes::study::runSimToRealStudy(model.value(), o);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().find("check_angles must be 0 or a multiple of repeats (12) up to 24, got 36"),
+            std::string::npos)
+      << r.error();
+  o.check_angles = 0;
+  o.repeats = 3;
   o.check_s = 2.0;  // too short to see the rider past start-up
   r = fes::study::runSimToRealStudy(model.value(), o);
   ASSERT_FALSE(r);
