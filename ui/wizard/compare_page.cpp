@@ -5,6 +5,7 @@
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
+#include <QSignalBlocker>
 #include <QVBoxLayout>
 #include <cmath>
 
@@ -68,6 +69,15 @@ QString startCheckText(const pipeline::StartCheck& check) {
   return text;
 }
 
+// The box's caption: the angles while they fit on one line, else how many there are.
+QString startCheckBoxText(int angles) {
+  if (angles <= 3) {
+    return QWizardPage::tr("Also ride the &start check from %1")
+        .arg(anglesText(pipeline::checkStartAngles(angles)));
+  }
+  return QWizardPage::tr("Also ride the &start check from %1 crank angles").arg(angles);
+}
+
 bool writeFile(const QString& path, const QByteArray& bytes) {
   QFile f(path);
   return f.open(QIODevice::WriteOnly | QIODevice::Truncate) && f.write(bytes) == bytes.size();
@@ -90,6 +100,10 @@ ComparePage::ComparePage(WizardState& state, QWidget* parent) : WizardPage(state
   left->addWidget(dial_, 3);
   left->addWidget(chart_, 2);
   auto* right = new QVBoxLayout();
+  check_angles_ = pipeline::PipelineOptions{}.start_check_angles;
+  start_check_ = new QCheckBox(startCheckBoxText(check_angles_), this);
+  start_check_->setChecked(true);
+  start_check_->setAccessibleName(tr("Also ride the start check"));
   evaluate_ = new QPushButton(tr("&Ride both patterns"), this);
   evaluate_->setAccessibleName(tr("Ride the evaluations of both patterns"));
   summary_ = makeText({}, this);
@@ -122,6 +136,7 @@ ComparePage::ComparePage(WizardState& state, QWidget* parent) : WizardPage(state
   eg->addWidget(pdf_, 3, 1);
   written_ = makeText({}, this);
   written_->setAccessibleName(tr("Files written"));
+  right->addWidget(start_check_);
   right->addWidget(evaluate_);
   right->addWidget(summary_);
   right->addWidget(export_box);
@@ -132,6 +147,9 @@ ComparePage::ComparePage(WizardState& state, QWidget* parent) : WizardPage(state
   applyControlSizes(this);
 
   connect(evaluate_, &QPushButton::clicked, this, &ComparePage::evaluate);
+  connect(start_check_, &QCheckBox::toggled, this, [this] {
+    if (storeStartCheckChoice()) showResult();
+  });
   connect(json_, &QPushButton::clicked, this, [this] { reportWritten({exportPattern()}); });
   connect(svg_, &QPushButton::clicked, this, [this] { reportWritten({exportSvg()}); });
   connect(png_, &QPushButton::clicked, this, [this] { reportWritten({exportPng()}); });
@@ -177,7 +195,9 @@ void ComparePage::evaluate() {
     summary_->setText(tr("Release the emergency stop first."));
     return;
   }
+  if (!storeStartCheckChoice()) return;  // the rides read the run's settings
   evaluate_->setEnabled(false);
+  start_check_->setEnabled(false);
   chart_->clear();
   const auto settings = state_.settings();
   chart_->setTimeRange(settings ? settings->options.evaluation_s : 30.0);
@@ -199,10 +219,24 @@ void ComparePage::showResult() {
   choice_->clear();
   choice_->addItem(tr("model-based"), "model_based");
   choice_->addItem(tr("fine-tuned"), "fine_tuned");
-  evaluate_->setEnabled(stage == project::StageId::evaluation && !state_.busy());
+  const bool choosing = stage == project::StageId::evaluation && !state_.busy();
+  evaluate_->setEnabled(choosing);
+  const auto settings = state_.settings();
+  if (state_.run() != check_angles_run_) {
+    check_angles_run_ = state_.run();
+    check_angles_ = pipeline::PipelineOptions{}.start_check_angles;
+  }
+  if (settings && settings->options.start_check_angles > 0) {
+    check_angles_ = settings->options.start_check_angles;
+  }
+  {
+    const QSignalBlocker quiet(start_check_);  // the stored choice shown, not chosen again
+    start_check_->setChecked(settings && settings->options.start_check_angles > 0);
+  }
+  start_check_->setText(startCheckBoxText(check_angles_));
+  start_check_->setEnabled(choosing && settings);
   if (r.evaluations.empty()) {
     if (stage == project::StageId::evaluation) {
-      const auto settings = state_.settings();
       QString text = tr("Ride each pattern for %1 s, with a rest before each so both are "
                         "compared on rested muscles.")
                          .arg(settings ? settings->options.evaluation_s : 30.0);
@@ -214,20 +248,28 @@ void ComparePage::showResult() {
                "model-based one does is not recommended.")
                 .arg(settings->options.start_check_s)
                 .arg(anglesText(pipeline::checkStartAngles(settings->options.start_check_angles)));
+      } else if (settings) {
+        text += " " + tr("Without the start check, a fine-tuned pattern that does not get you "
+                         "going from another crank angle may be recommended.");
       }
       if (settings) {
         // a person rests for real before every ride: say how long the step takes
         const pipeline::PipelineOptions& o = settings->options;
         const int evaluations = o.emg_pattern ? 3 : 2;
         const int checks = 2 * o.start_check_angles;
-        const double minutes = (evaluations * (o.evaluation_rest_s + o.evaluation_s) +
-                                checks * (o.evaluation_rest_s + o.start_check_s)) /
-                               60.0;
-        text += " " + tr("On a real rig that is %1 rides, each after a %2-min rest: about "
-                         "%3 min. The virtual cyclist rests at once.")
-                          .arg(evaluations + checks)
-                          .arg(o.evaluation_rest_s / 60.0, 0, 'f', 0)
-                          .arg(std::lround(minutes));
+        const double evaluation_min = evaluations * (o.evaluation_rest_s + o.evaluation_s) / 60.0;
+        const double check_min = checks * (o.evaluation_rest_s + o.start_check_s) / 60.0;
+        QString time =
+            (checks > 0 ? tr("On a real rig that is %1 rides, each after a %2-min rest: about "
+                             "%3 min, %4 of them for the start check. The virtual cyclist "
+                             "rests at once.")
+                        : tr("On a real rig that is %1 rides, each after a %2-min rest: about "
+                             "%3 min. The virtual cyclist rests at once."))
+                .arg(evaluations + checks)
+                .arg(o.evaluation_rest_s / 60.0, 0, 'f', 0)
+                .arg(std::lround(evaluation_min + check_min));
+        if (checks > 0) time = time.arg(std::lround(check_min));
+        text += " " + time;
       }
       summary_->setText(text);
     }
@@ -249,7 +291,13 @@ void ComparePage::showResult() {
   if (const auto gain = pipeline::fineTuningGainPercent(r)) {
     lines << tr("Fine-tuning changed the cadence by %1 %.").arg(*gain, 0, 'f', 1);
   }
-  if (r.start_check) lines << startCheckText(*r.start_check);
+  if (r.start_check) {
+    lines << startCheckText(*r.start_check);
+  } else {
+    lines << tr(
+        "<b>Start check</b>: not ridden, so starts from other crank angles were not "
+        "compared.");
+  }
   if (const pipeline::Evaluation* best = pipeline::recommended(r)) {
     lines << "<b>" +
                  (r.start_check ? tr("Recommended: %1 (rode fastest of the patterns the start "
@@ -260,6 +308,20 @@ void ComparePage::showResult() {
     choice_->setCurrentIndex(choice_->findData(QString::fromStdString(best->label)));
   }
   summary_->setText(lines.join("<br>"));
+}
+
+bool ComparePage::storeStartCheckChoice() {
+  const auto settings = state_.settings();
+  if (!settings) return false;
+  const int wanted = start_check_->isChecked() ? check_angles_ : 0;
+  if (settings->options.start_check_angles == wanted) return true;
+  project::RunSettings changed = *settings;
+  changed.options.start_check_angles = wanted;
+  QString error;
+  if (state_.updateSettings(changed, &error)) return true;
+  showResult();  // the box shows the stored choice again
+  summary_->setText(tr("The start check choice could not be kept: %1").arg(error));
+  return false;
 }
 
 bool ComparePage::ensureFolder(QString* dir) {
