@@ -23,24 +23,8 @@ class TestWizardResume : public QObject {
   void closedAfterSessionThreeReopensOnSessions();
 
  private:
-  // A second visit: "Continue a rider" (Alt+C), the first in the list, Alt+N.
-  std::unique_ptr<SetupWizard> reopen(const QString& dir, const QString& rider);
   QTemporaryDir dir_;
 };
-
-std::unique_ptr<SetupWizard> TestWizardResume::reopen(const QString& dir, const QString& rider) {
-  auto w = openWizard(reducedBudget(dir));
-  altKey(*w, Qt::Key_C);
-  QTreeWidget* list = w->welcomePage()->riderList();
-  if (list->topLevelItemCount() < 1) return w;
-  for (int k = 0; k < list->topLevelItemCount(); ++k) {
-    if (list->topLevelItem(k)->text(0) == rider) list->setCurrentItem(list->topLevelItem(k));
-  }
-  QTest::qWait(200);  // Alt+C "clicks" the radio button after a short animation
-  altKey(*w, Qt::Key_N);
-  QTest::qWait(30);
-  return w;
-}
 
 void TestWizardResume::closedDuringTrainingReopensOnTrain() {
   const QString dir = dir_.path() + "/a";
@@ -55,7 +39,7 @@ void TestWizardResume::closedDuringTrainingReopensOnTrain() {
     QVERIFY(QTest::qWaitFor([&] { return w->trainPage()->chart()->episodeCount() >= 2; }, 60000));
     w->close();  // cancels the stage (nothing committed) and waits for the worker
   }
-  auto w = reopen(dir, "Closed Mid Training");
+  auto w = reopenRider(dir, "Closed Mid Training");
   QVERIFY2(QTest::qWaitFor([&] { return w->currentId() == kTrainPage; }, 5000),
            qPrintable(QString("on page %1, continue %2, riders %3")
                           .arg(w->currentId())
@@ -100,7 +84,7 @@ void TestWizardResume::closedAfterSessionThreeReopensOnSessions() {
     for (const auto& s : r.sessions) means.push_back(s.mean_rpm);
     w->close();
   }
-  auto w = reopen(dir, "Closed After Three");
+  auto w = reopenRider(dir, "Closed After Three");
   QVERIFY(QTest::qWaitFor([&] { return w->currentId() == kSessionsPage; }, 5000));
   const auto r = w->state().result();
   QCOMPARE(r.sessions.size(), size_t{3});

@@ -8,6 +8,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
+#include <QTreeWidget>
 #include <algorithm>
 #include <cstdio>
 #include <memory>
@@ -66,6 +67,21 @@ inline bool next(SetupWizard& w, int expected) {
   const bool there = QTest::qWaitFor([&] { return w.currentId() == expected; }, 5000);
   QTest::qWait(30);  // the page gives its focus once shown
   return there;
+}
+
+// A second visit to `dir`: "Continue a rider" (Alt+C), `rider` chosen in the list, Alt+N.
+inline std::unique_ptr<SetupWizard> reopenRider(const QString& dir, const QString& rider) {
+  auto w = openWizard(reducedBudget(dir));
+  altKey(*w, Qt::Key_C);
+  QTreeWidget* list = w->welcomePage()->riderList();
+  if (list->topLevelItemCount() < 1) return w;
+  for (int k = 0; k < list->topLevelItemCount(); ++k) {
+    if (list->topLevelItem(k)->text(0) == rider) list->setCurrentItem(list->topLevelItem(k));
+  }
+  QTest::qWait(200);  // Alt+C "clicks" the radio button after a short animation
+  altKey(*w, Qt::Key_N);
+  QTest::qWait(30);
+  return w;
 }
 
 // From the Welcome page to the Rig page for `rider_name`: measurement, the model, and the
