@@ -5,6 +5,7 @@
 // `fescycle --headless --max-episodes 40 --learners 1 --finetune-steps 100
 // --evaluation-seconds 10` writes (when the binary is built beside the test). Prints the event-loop
 // latency during training and the time of each part.
+#include <QCheckBox>
 #include <QElapsedTimer>
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -126,12 +127,22 @@ void TestWizardFlow::newRiderByKeyboardMatchesTheStages() {
   QCOMPARE(progress.back().first, 1.0);
   QCOMPARE(progress.back().second, QString("fine-tuned pattern extracted"));
   QVERIFY(next(*w, kComparePage));
-  // 8. Compare: Alt+R rides both patterns
+  // 8. Compare: the start check is ticked (the default three angles, their time said);
+  // Alt+R rides both patterns
+  QCheckBox* start_check = w->comparePage()->startCheckBox();
+  QVERIFY(start_check->isEnabled() && start_check->isChecked());
+  QCOMPARE(start_check->text(), QString("Also ride the &start check from 60°, 180° and 300°"));
+  QCOMPARE(w->state().settings()->options.start_check_angles, 3);
+  QVERIFY2(w->comparePage()->summary()->text().contains("8 rides, each after a 5-min rest: "
+                                                        "about 41 min, 31 of them for the start "
+                                                        "check."),
+           qPrintable(w->comparePage()->summary()->text()));
   altKey(*w, Qt::Key_R);
   QVERIFY(QTest::qWaitFor([&] { return w->state().busy(); }, 2000) || !w->state().busy());
   QVERIFY(waitIdle(*w));
   QCOMPARE(w->state().next().stage, project::StageId::done);
   QVERIFY(w->button(QWizard::FinishButton)->isEnabled());
+  QVERIFY(start_check->isChecked() && !start_check->isEnabled());  // the choice, kept
   const QStringList files = w->comparePage()->exportAll();
   QCOMPARE(files.size(), 4);
   for (const QString& f : files) QVERIFY2(QFileInfo(f).size() > 0, qPrintable(f));
