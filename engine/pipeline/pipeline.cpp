@@ -290,7 +290,7 @@ Result<Evaluation> evaluateOnRider(session::SessionRig& rig, const PipelineOptio
   e.recording = ride(rig, e.pattern, "evaluation: " + e.label, options.evaluation_rest_s,
                      options.evaluation_start_crank_deg, options.stimulation, eo, &run_ends);
   if (!run_ends.empty()) return Error{run_ends};
-  cadenceStatistics(e.recording, 5.0, &e.mean_rpm, &e.sd_rpm);
+  cadenceStatistics(e.recording, kEvaluationStartUpS, &e.mean_rpm, &e.sd_rpm);
   return e;
 }
 

@@ -89,11 +89,14 @@ struct SessionResult {
   std::string stopped_early;
 };
 
+// An evaluation's figures leave out its first seconds, while the rider gets going.
+inline constexpr double kEvaluationStartUpS = 5.0;
+
 struct Evaluation {
   std::string label;  // "model_based", "fine_tuned", "emg"
   Pattern pattern;
   session::Recording recording;
-  double mean_rpm = 0.0;  // after the first 5 s (start-up)
+  double mean_rpm = 0.0;  // after kEvaluationStartUpS (start-up)
   double sd_rpm = 0.0;
 };
 

@@ -299,7 +299,7 @@ Result<StageOutcome> evaluationStage(RiderProject& project, store::RowId run,
                   is_fine_tuned ? check->fine_tuned_rides : check->model_based_rides;
               const auto& rpm = is_fine_tuned ? check->fine_tuned_rpm : check->model_based_rpm;
               double mean = 0.0, sd = 0.0;
-              pipeline::cadenceStatistics(rides[k], 5.0, &mean, &sd);
+              pipeline::cadenceStatistics(rides[k], pipeline::kEvaluationStartUpS, &mean, &sd);
               auto session_id =
                   db.insertSession(sessionRecord(rows.value(), ++ordinal,
                                                  is_fine_tuned ? fine_tuned->id : model_based->id,
