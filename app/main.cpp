@@ -83,7 +83,8 @@ int main(int argc, char** argv) {
            "[--finetune-beta B] [--riders N] [--first-rider N] [--finetune-steps N] [--cql-weight "
            "W] "
            "[--return-steps M] [--max-episodes N] [--assisted-start] [--seeds N,M,..] [--control] "
-           "[--repeats N] [--start-check [--check-angles N]] [--ceiling N [--ceiling-same-widths]] "
+           "[--repeats N] [--start-check [--check-angles N]] [--ceiling N [--ceiling-same-widths] "
+           "[--ceiling-reward]] "
            "[--out FILE.json]\n"
            "       fescycle emg --recording FILE.csv [--out FILE] [--name NAME] [--json]\n";
     return fes::app::kExitOk;

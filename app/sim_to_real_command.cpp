@@ -12,6 +12,7 @@
 #include "pipeline/pipeline.h"
 #include "pipeline_cli_options.h"
 #include "study/sim_to_real.h"
+#include "study/statistics.h"
 #include "virtual_rig/virtual_rig.h"
 
 namespace fes::app {
@@ -60,6 +61,8 @@ nlohmann::ordered_json riderJson(const study::StudyRider& r) {
   row["fine_tuned_rpm_per_start"] = r.fine_tuned_rpm;
   row["model_based_sd_rpm_per_start"] = r.model_based_sd_rpm;
   row["fine_tuned_sd_rpm_per_start"] = r.fine_tuned_sd_rpm;
+  row["model_based_reward_per_start"] = r.model_based_reward;
+  row["fine_tuned_reward_per_start"] = r.fine_tuned_reward;
   row["model_based_rpm"] = c.model_based_rpm;
   row["fine_tuned_rpm"] = c.fine_tuned_rpm;
   row["spread_rpm"] = c.spread_rpm;
@@ -93,10 +96,15 @@ nlohmann::ordered_json riderJson(const study::StudyRider& r) {
   row["fine_tuned"] = nlohmann::ordered_json::parse(toJson(r.fine_tuned));
   row["transitions"] = r.transitions;
   if (r.ceiling) {
-    row["ceiling"] = {{"pattern", nlohmann::ordered_json::parse(toJson(r.ceiling->pattern))},
+    row["ceiling"] = {{"objective", study::toString(r.ceiling->objective)},
+                      {"pattern", nlohmann::ordered_json::parse(toJson(r.ceiling->pattern))},
                       {"rpm_per_start", r.ceiling->rpm},
                       {"rpm", r.ceiling->mean_rpm},
-                      {"search_rpm", r.ceiling->search_rpm},
+                      {"reward_per_start", r.ceiling->reward},
+                      {"reward", r.ceiling->mean_reward},
+                      {"search_score", r.ceiling->search_score},
+                      {"start_rpm", r.ceiling->start_mean_rpm},
+                      {"start_reward", r.ceiling->start_mean_reward},
                       {"gain_percent", r.ceiling_gain_percent},
                       {"evaluations", r.ceiling->evaluations},
                       {"wall_s", r.ceiling_wall_s}};
@@ -146,10 +154,20 @@ int runSimToRealStudy(const QStringList& arguments) {
       "ceiling-same-widths",
       "The ceiling search keeps every window's width and only moves windows: the best timing "
       "of the same stimulation.");
+  const QCommandLineOption ceiling_reward_opt(
+      "ceiling-reward",
+      "The ceiling search maximises the method's own reward (cadence minus beta times the "
+      "stimulation squared, with the sessions' beta) instead of cadence: where a fine-tuning "
+      "faithful to the method would go.");
+  const QCommandLineOption ceiling_from_opt(
+      "ceiling-from",
+      "With --ceiling: one more pattern the search starts from (a pattern file, e.g. the "
+      "control's own ceiling), after the model-based and the fine-tuned pattern; repeatable.",
+      "FILE");
   const PipelineCliOptions method;
   parser.addOptions({setup_opt, muscles_opt, seed_opt, seeds_opt, control_opt, riders_opt,
                      first_opt, repeats_opt, out_opt, check_opt, check_angles_opt, ceiling_opt,
-                     same_widths_opt});
+                     same_widths_opt, ceiling_reward_opt, ceiling_from_opt});
   parser.addOptions(method.all());
   if (!parser.parse(arguments)) return invalid(parser.errorText().toStdString());
   if (parser.isSet("help")) {
@@ -195,6 +213,23 @@ int runSimToRealStudy(const QStringList& arguments) {
     return invalid("--ceiling-same-widths needs --ceiling N");
   }
   options.ceiling_search.same_widths = parser.isSet(same_widths_opt);
+  if (parser.isSet(ceiling_reward_opt) && !parser.isSet(ceiling_opt)) {
+    return invalid("--ceiling-reward needs --ceiling N");
+  }
+  if (parser.isSet(ceiling_reward_opt)) {
+    options.ceiling_search.objective = study::CeilingObjective::reward;
+  }
+  if (parser.isSet(ceiling_from_opt) && !parser.isSet(ceiling_opt)) {
+    return invalid("--ceiling-from needs --ceiling N");
+  }
+  for (const QString& file : parser.values(ceiling_from_opt)) {
+    auto start = loadPattern(file.toStdString());
+    if (!start) return invalid("--ceiling-from: " + start.error());
+    if (auto e = study::ceilingStartProblem(start.value(), po.muscles); !e.empty()) {
+      return invalid("--ceiling-from " + file.toStdString() + ": " + e);
+    }
+    options.ceiling_starts.push_back(std::move(start).value());
+  }
   if (parser.isSet(ceiling_opt)) {
     options.ceiling = true;
     if (!parseBoundedInteger(parser.value(ceiling_opt), 10, 1000,
@@ -253,9 +288,12 @@ int runSimToRealStudy(const QStringList& arguments) {
                   f.win ? "win" : (f.loss ? "loss" : (f.comparable ? "within" : "none")),
                   compactWindows(r.fine_tuned).c_str(), r.transitions, check.c_str());
       if (r.ceiling) {
-        std::printf("%-6s ceiling %s: %s RPM, %+.1f %% over model-based (%d candidates, %.0f s)\n",
-                    "", compactWindows(r.ceiling->pattern).c_str(), joined(r.ceiling->rpm).c_str(),
-                    r.ceiling_gain_percent, r.ceiling->evaluations, r.ceiling_wall_s);
+        std::printf(
+            "%-6s ceiling (%s) %s: %s RPM, %+.1f %% over model-based; reward %.3f (model-based "
+            "%.3f) (%d candidates, %.0f s)\n",
+            "", study::toString(r.ceiling->objective), compactWindows(r.ceiling->pattern).c_str(),
+            joined(r.ceiling->rpm).c_str(), r.ceiling_gain_percent, r.ceiling->mean_reward,
+            study::mean(r.model_based_reward), r.ceiling->evaluations, r.ceiling_wall_s);
       }
     }
     std::fflush(stdout);
@@ -300,6 +338,7 @@ int runSimToRealStudy(const QStringList& arguments) {
     if (options.ceiling) {
       j["ceiling_candidates"] = options.ceiling_search.max_evaluations;
       j["ceiling_same_widths"] = options.ceiling_search.same_widths;
+      j["ceiling_objective"] = study::toString(options.ceiling_search.objective);
     }
     nlohmann::ordered_json table = nlohmann::ordered_json::array();
     for (const study::StudyRider& r : done->riders) table.push_back(riderJson(r));

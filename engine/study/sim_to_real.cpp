@@ -5,21 +5,10 @@
 #include <chrono>
 #include <cstdio>
 
+#include "study/statistics.h"
+
 namespace fes::study {
 namespace {
-
-double mean(const std::vector<double>& v) {
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 bool cancelled(const SimToRealOptions& o) { return o.cancel && o.cancel->load(); }
 
@@ -70,6 +59,12 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
   rider.model_based_sd_rpm = {mb->sd_rpm};
   rider.fine_tuned_rpm = {ft->mean_rpm};
   rider.fine_tuned_sd_rpm = {ft->sd_rpm};
+  const double reward_beta = pipeline::sessionRewardBeta(method);
+  auto rewardOf = [&](const pipeline::Evaluation& e) {
+    return rewardRate(e.recording, method.muscles, reward_beta);
+  };
+  rider.model_based_reward = {rewardOf(*mb)};
+  rider.fine_tuned_reward = {rewardOf(*ft)};
   for (size_t k = 1; k < rider.start_deg.size(); ++k) {
     pipeline::PipelineOptions at = method;
     at.evaluation_start_crank_deg = rider.start_deg[k];
@@ -81,6 +76,8 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
     rider.model_based_sd_rpm.push_back(e_mb->sd_rpm);
     rider.fine_tuned_rpm.push_back(e_ft->mean_rpm);
     rider.fine_tuned_sd_rpm.push_back(e_ft->sd_rpm);
+    rider.model_based_reward.push_back(rewardOf(e_mb.value()));
+    rider.fine_tuned_reward.push_back(rewardOf(e_ft.value()));
   }
   rider.fine_tuned_comparison = compareRepeats(rider.model_based_rpm, rider.fine_tuned_rpm);
   // a rider the check kept on the model-based pattern rides exactly its evaluations
@@ -89,8 +86,9 @@ Result<StudyRider> rideRider(session::SessionRig& rig, const pipeline::PipelineO
                          : compareRepeats(rider.model_based_rpm, rider.model_based_rpm);
   if (options.ceiling) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto c = searchRiderCeiling(rig, method, rider.start_deg,
-                                {r->model_based, r->fine_tuned.pattern}, options.ceiling_search);
+    std::vector<Pattern> starts = {r->model_based, r->fine_tuned.pattern};
+    starts.insert(starts.end(), options.ceiling_starts.begin(), options.ceiling_starts.end());
+    auto c = searchRiderCeiling(rig, method, rider.start_deg, starts, options.ceiling_search);
     if (!c) return Error{"rider " + spec + ": " + c.error()};
     rider.ceiling_wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -187,6 +185,18 @@ std::vector<GroupSummary> summarise(const std::vector<StudyRider>& riders,
   return out;
 }
 
+std::string ceilingStartProblem(const Pattern& start, int muscles) {
+  if (std::string p = validatePattern(start, "ceiling start " + start.name); !p.empty()) return p;
+  // the search moves the groups the method stimulates, nothing else
+  bool same_groups = static_cast<int>(start.muscles.size()) == muscles;
+  for (int g = 0; same_groups && g < muscles; ++g) {
+    same_groups = start.window(static_cast<MuscleGroup>(g)) != nullptr;
+  }
+  if (same_groups && start.linked()) return {};
+  return "ceiling start " + start.name + " must stimulate the method's " + std::to_string(muscles) +
+         " muscle groups, legs linked";
+}
+
 Result<SimToRealStudy> runSimToRealStudy(const CyclingModel& model,
                                          const SimToRealOptions& options) {
   if (options.repeats < 1 || options.repeats > kMaxRepeats) {
@@ -210,6 +220,11 @@ Result<SimToRealStudy> runSimToRealStudy(const CyclingModel& model,
   if (!options.make_rig) return Error{"sim-to-real study: no rig factory"};
   if (const std::string p = pipeline::validatePipelineOptions(options.method); !p.empty()) {
     return Error{p};
+  }
+  for (const Pattern& start : options.ceiling_starts) {
+    if (std::string p = ceilingStartProblem(start, options.method.muscles); !p.empty()) {
+      return Error{"sim-to-real study: " + p};
+    }
   }
   SimToRealStudy study;
   for (const std::uint64_t seed : options.seeds) {

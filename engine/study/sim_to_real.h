@@ -81,6 +81,9 @@ struct StudyRider {
   // delivered pattern is the fine-tuned one and both comparisons are the same
   RiderComparison comparison;
   RiderComparison fine_tuned_comparison;  // the fine-tuned pattern, whether delivered or not
+  // the method's reward per leg and step in each of those evaluations (rider_ceiling.h's
+  // rewardRate with the sessions' beta): what the fine-tuning itself maximises
+  std::vector<double> model_based_reward, fine_tuned_reward;
   // the start check (SimToRealOptions::start_check): short rides of both patterns from
   // checkStartAngles; empty without it
   std::vector<double> check_start_deg, check_model_based_rpm, check_fine_tuned_rpm;
@@ -152,6 +155,10 @@ struct SimToRealOptions {
   // fine-tuned patterns (rider_ceiling.h): a yardstick, not a step of the product
   bool ceiling = false;
   CeilingOptions ceiling_search;
+  // more patterns the ceiling search starts from, after the model-based and the fine-tuned
+  // one (e.g. the control's own ceiling, so that a rider's room is measured from the best
+  // the model knows: CQL.md, "Seventh pass")
+  std::vector<Pattern> ceiling_starts;
   RigFactory make_rig;
   std::function<void(const StudySeed&)> on_seed;    // after each training
   std::function<void(const StudyRider&)> on_rider;  // after each rider
@@ -166,6 +173,9 @@ struct SimToRealStudy {
   std::vector<StudyRider> riders;  // seed-major, then the options' rider order
   bool cancelled = false;
 };
+
+// Why `start` cannot be a ceiling start for a method of `muscles` groups ("" = it can).
+std::string ceilingStartProblem(const Pattern& start, int muscles);
 
 // Errors: invalid options, a seed whose training learned no pattern, a rig the factory
 // cannot make, a safety stop on a rider. A rider whose sessions give no usable data is a

@@ -190,6 +190,7 @@ TEST(CliStudy, InvalidFineTuningOptionsExitWithTwoAndWriteNothing) {
                           "--ceiling 5",
                           "--ceiling 1001",
                           "--ceiling-same-widths",
+                          "--ceiling-reward",
                           "--check-angles 6",
                           "--check-angles 4 --start-check",
                           "--check-angles 15 --start-check"}) {

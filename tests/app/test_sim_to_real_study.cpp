@@ -215,12 +215,20 @@ TEST(SimToRealStudy, RiderWithoutUsableSessionsIsRecordedAndTheStudyGoesOn) {
   // the ceiling search (--ceiling 12 --ceiling-same-widths) on the rider with a result
   EXPECT_EQ(j.at("ceiling_candidates"), 12);
   EXPECT_EQ(j.at("ceiling_same_widths"), true);
+  EXPECT_EQ(j.at("ceiling_objective"), "cadence");
   EXPECT_FALSE(failed.contains("ceiling"));
   const auto& row = j["riders"][0];
   ASSERT_TRUE(row.contains("ceiling")) << row.dump();
   const auto& c = row.at("ceiling");
   ASSERT_EQ(c.at("rpm_per_start").size(), 1u);
   EXPECT_NEAR(c.at("rpm").get<double>(), meanOf(c.at("rpm_per_start")), 1e-9);
+  EXPECT_EQ(c.at("objective"), "cadence");
+  ASSERT_EQ(c.at("reward_per_start").size(), 1u);
+  EXPECT_DOUBLE_EQ(c.at("reward").get<double>(), c.at("reward_per_start")[0].get<double>());
+  // the reward is the cadence in rad/s less the stimulation's price: below the cadence
+  EXPECT_LT(c.at("reward").get<double>(),
+            c.at("rpm").get<double>() * 2.0 * 3.141592653589793 / 60.0);
+  EXPECT_EQ(row.at("model_based_reward_per_start").size(), 1u);
   const int evaluations = c.at("evaluations");
   EXPECT_GE(evaluations, 2) << "the model-based and the fine-tuned pattern";
   EXPECT_LE(evaluations, 12);

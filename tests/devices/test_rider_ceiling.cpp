@@ -47,11 +47,11 @@ TEST(RiderCeiling, RecoversADisplacedLocalOptimumAndRidesItAgainToTheSameScore) 
   ASSERT_TRUE(first) << first.error();
   // an independent ride of the shipped pattern: the search can only improve on it
   const double shipped_rpm = scoreOf(*rig, shipped);
-  EXPECT_GE(first->search_rpm, shipped_rpm);
+  EXPECT_GE(first->search_score, shipped_rpm);
   // the rider has no noise or fatigue: the fresh ride reproduces the search's score
   ASSERT_EQ(first->rpm.size(), 1U);
-  EXPECT_NEAR(first->mean_rpm, first->search_rpm, 1e-9);
-  EXPECT_NEAR(scoreOf(*rig, first->pattern), first->search_rpm, 1e-9);
+  EXPECT_NEAR(first->mean_rpm, first->search_score, 1e-9);
+  EXPECT_NEAR(scoreOf(*rig, first->pattern), first->search_score, 1e-9);
   for (size_t i = 0; i < shipped.muscles.size(); ++i) {  // widths kept, whole degrees
     const auto width = [](const StimulationWindow& w) {
       return std::fmod(w.off_deg - w.on_deg + 360.0, 360.0);
@@ -65,9 +65,9 @@ TEST(RiderCeiling, RecoversADisplacedLocalOptimumAndRidesItAgainToTheSameScore) 
   const auto again =
       study::searchRiderCeiling(*rig, shortEvaluation(), {0.0}, {displaced}, options);
   ASSERT_TRUE(again) << again.error();
-  EXPECT_GT(first->search_rpm - displaced_rpm, 0.5) << "the displacement must cost cadence";
+  EXPECT_GT(first->search_score - displaced_rpm, 0.5) << "the displacement must cost cadence";
   // back to within the search's own improvement threshold of the first optimum
-  EXPECT_GE(again->mean_rpm, first->search_rpm - options.min_improvement_rpm);
+  EXPECT_GE(again->mean_rpm, first->search_score - options.min_improvement_rpm);
   // the quadriceps window sits where it did; the hamstrings' optimum is flat (measured:
   // 8 deg later costs 0.02 RPM, below the 0.1 RPM a move must gain), so it may stop short
   EXPECT_LE(fes::testing::circularGapDeg(again->pattern.muscles[0].on_deg,
@@ -96,8 +96,8 @@ TEST(RiderCeiling, StartsFromTheBestOfItsStartPatterns) {
   const auto c = study::searchRiderCeiling(*rig, shortEvaluation(), {0.0}, {poor, nudged}, options);
   ASSERT_TRUE(c) << c.error();
   EXPECT_EQ(c->evaluations, 2);
-  EXPECT_NEAR(c->search_rpm, shipped_rpm, 1e-9);
-  EXPECT_NEAR(scoreOf(*rig, c->pattern), c->search_rpm, 1e-9);
+  EXPECT_NEAR(c->search_score, shipped_rpm, 1e-9);
+  EXPECT_NEAR(scoreOf(*rig, c->pattern), c->search_score, 1e-9);
   ASSERT_EQ(c->pattern.muscles.size(), shipped.muscles.size());
   for (size_t i = 0; i < shipped.muscles.size(); ++i) {
     EXPECT_DOUBLE_EQ(c->pattern.muscles[i].on_deg, shipped.muscles[i].on_deg);
@@ -118,6 +118,84 @@ TEST(RiderCeiling, KeepsANearlyFullWindowAWindow) {
   ASSERT_TRUE(c) << c.error();
   EXPECT_DOUBLE_EQ(c->pattern.muscles[1].on_deg, 0.0);
   EXPECT_DOUBLE_EQ(c->pattern.muscles[1].off_deg, 359.0);
+}
+
+double windowDegrees(const Pattern& p) {
+  double sum = 0.0;
+  for (const StimulationWindow& w : p.muscles)
+    sum += std::fmod(w.off_deg - w.on_deg + 360.0, 360.0);
+  return sum;
+}
+
+// rewardRate by hand on a made-up ride: samples before the start-up are left out, the
+// cadence is in rad/s, and only the first `muscles` groups pay, half per leg.
+TEST(RiderCeiling, RewardRateIsTheMethodsRewardPerLegAfterTheStartUp) {
+  session::Recording ride;
+  session::RecordingSample early;
+  early.time_s = 1.0;
+  early.cadence_rpm = 600.0;  // ignored: inside the start-up
+  session::RecordingSample a;
+  a.time_s = pipeline::kEvaluationStartUpS;
+  a.cadence_rpm = 60.0;                   // 2 pi rad/s
+  a.stimulation_right = {0.5, 0.0, 1.0};  // the third group is not one of the 2 muscles
+  a.stimulation_left = {0.0, 1.0, 1.0};
+  session::RecordingSample b = a;
+  b.time_s = 9.0;
+  b.cadence_rpm = 30.0;
+  b.stimulation_right = {0.0, 0.0, 0.0};
+  b.stimulation_left = {0.0, 0.0, 0.0};
+  ride.samples = {early, a, b};
+  const double beta = 2.0;
+  const double pi = 3.14159265358979323846;
+  const double reward_a = 2.0 * pi - beta * 0.5 * (0.25 + 1.0);
+  const double reward_b = pi;
+  EXPECT_NEAR(study::rewardRate(ride, 2, beta), 0.5 * (reward_a + reward_b), 1e-12);
+  EXPECT_NEAR(study::rewardRate(ride, 3, beta), 0.5 * (reward_a - beta + reward_b), 1e-12);
+  EXPECT_DOUBLE_EQ(study::rewardRate(session::Recording{}, 2, beta), 0.0);
+}
+
+// With beta 0 the reward is the cadence in rad/s: the reward search takes the cadence
+// search's path (its threshold the same cadence in rad/s) and ends on the same pattern.
+TEST(RiderCeiling, AFreeRewardSearchIsTheCadenceSearch) {
+  auto rig = modelRider();
+  const Pattern shipped = fes::testing::shippedDefaultPattern();
+  pipeline::PipelineOptions method = shortEvaluation();
+  method.beta = 0.0;
+  study::CeilingOptions options;
+  options.max_evaluations = 30;
+  const auto by_cadence = study::searchRiderCeiling(*rig, method, {0.0}, {shipped}, options);
+  options.objective = study::CeilingObjective::reward;
+  const auto by_reward = study::searchRiderCeiling(*rig, method, {0.0}, {shipped}, options);
+  ASSERT_TRUE(by_cadence) << by_cadence.error();
+  ASSERT_TRUE(by_reward) << by_reward.error();
+  EXPECT_EQ(by_reward->objective, study::CeilingObjective::reward);
+  EXPECT_EQ(by_reward->pattern, by_cadence->pattern);
+  EXPECT_EQ(by_reward->evaluations, by_cadence->evaluations);
+  EXPECT_NEAR(by_reward->search_score,
+              by_cadence->search_score * 2.0 * 3.14159265358979323846 / 60.0, 1e-9);
+  EXPECT_NEAR(by_reward->mean_reward, by_reward->search_score, 1e-9);  // noise-free rider
+  EXPECT_GT(windowDegrees(by_cadence->pattern), windowDegrees(shipped))
+      << "cadence alone is bought with wider windows";
+}
+
+// Stimulation priced high, the reward's optimum narrows the windows and pays with cadence:
+// the trade the cadence search never makes.
+TEST(RiderCeiling, ADearRewardNarrowsTheWindows) {
+  auto rig = modelRider();
+  const Pattern shipped = fes::testing::shippedDefaultPattern();
+  pipeline::PipelineOptions method = shortEvaluation();
+  method.beta = 8.0;
+  study::CeilingOptions options;
+  options.max_evaluations = 30;
+  options.objective = study::CeilingObjective::reward;
+  const auto c = study::searchRiderCeiling(*rig, method, {0.0}, {shipped}, options);
+  ASSERT_TRUE(c) << c.error();
+  auto shipped_ride = pipeline::evaluateOnRider(*rig, method, "check", shipped);
+  ASSERT_TRUE(shipped_ride) << shipped_ride.error();
+  const double shipped_reward = study::rewardRate(shipped_ride->recording, 2, 8.0);
+  EXPECT_GT(c->mean_reward, shipped_reward + 0.05);
+  EXPECT_LT(windowDegrees(c->pattern), windowDegrees(shipped) - 20.0);
+  EXPECT_LT(c->mean_rpm, shipped_ride->mean_rpm);
 }
 
 TEST(RiderCeiling, RefusesASearchWithoutAStartPatternOrAngle) {
