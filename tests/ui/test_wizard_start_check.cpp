@@ -129,6 +129,19 @@ void TestWizardStartCheck::untickedRidesNoCheckAndRecommendsTheFaster() {
     QVERIFY(altS(*w, box, false));
     QCOMPARE(storedAngles(*w), 0);
 
+    // a ride stopped (as the worker reports it: the virtual cyclist rides too fast for a
+    // cancel to land reliably): the page says so above what to do next
+    emit w->state().workFinished(WorkKind::evaluation, true, true, {});
+    QVERIFY2(compare->summary()->text().startsWith(
+                 "<b>Stopped; nothing was kept. Ride again when ready.</b><br>Ride each pattern"),
+             qPrintable(compare->summary()->text()));
+    emit w->state().workFinished(WorkKind::evaluation, false, false, "the rig <lost>");
+    QVERIFY2(compare->summary()->text().startsWith(
+                 "<b>The evaluation did not complete: the rig &lt;lost&gt;</b><br>Ride each"),
+             qPrintable(compare->summary()->text()));
+    QVERIFY(compare->evaluateButton()->isEnabled());
+    QVERIFY(box->isEnabled() && !box->isChecked());
+
     // ride unticked: the evaluations alone
     compare->evaluateButton()->click();
     QVERIFY(w->state().busy());

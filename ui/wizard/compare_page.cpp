@@ -166,12 +166,16 @@ ComparePage::ComparePage(WizardState& state, QWidget* parent) : WizardPage(state
           [this](WorkKind kind, bool ok, bool cancelled, const QString& message) {
             if (kind != WorkKind::evaluation) return;
             riding_ = 0;
-            if (!ok || cancelled) {
-              evaluate_->setEnabled(true);
-              summary_->setText(ok ? tr("Stopped; nothing was kept. Ride again when ready.")
-                                   : tr("The evaluation did not complete: %1").arg(message));
-            }
             showResult();
+            if (!ok || cancelled) {
+              // after showResult, which would write over it, and before what to do next
+              evaluate_->setEnabled(true);
+              summary_->setText(
+                  "<b>" +
+                  (ok ? tr("Stopped; nothing was kept. Ride again when ready.")
+                      : tr("The evaluation did not complete: %1").arg(message.toHtmlEscaped())) +
+                  "</b><br>" + summary_->text());
+            }
             emit completeChanged();
           });
 }
