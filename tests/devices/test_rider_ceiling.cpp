@@ -154,18 +154,25 @@ TEST(RiderCeiling, RewardRateIsTheMethodsRewardPerLegAfterTheStartUp) {
   EXPECT_DOUBLE_EQ(study::rewardRate(session::Recording{}, 2, beta), 0.0);
 }
 
+// The shipped default pattern's ceiling on the rider "model" (30 candidates, from 0 deg)
+// with the method's reward at `beta`, or its cadence.
+Result<study::RiderCeiling> shippedCeiling(double beta, study::CeilingObjective objective) {
+  auto rig = modelRider();
+  pipeline::PipelineOptions method = shortEvaluation();
+  method.beta = beta;
+  study::CeilingOptions options;
+  options.max_evaluations = 30;
+  options.objective = objective;
+  return study::searchRiderCeiling(*rig, method, {0.0}, {fes::testing::shippedDefaultPattern()},
+                                   options);
+}
+
 // With beta 0 the reward is the cadence in rad/s: the reward search takes the cadence
 // search's path (its threshold the same cadence in rad/s) and ends on the same pattern.
 TEST(RiderCeiling, AFreeRewardSearchIsTheCadenceSearch) {
-  auto rig = modelRider();
   const Pattern shipped = fes::testing::shippedDefaultPattern();
-  pipeline::PipelineOptions method = shortEvaluation();
-  method.beta = 0.0;
-  study::CeilingOptions options;
-  options.max_evaluations = 30;
-  const auto by_cadence = study::searchRiderCeiling(*rig, method, {0.0}, {shipped}, options);
-  options.objective = study::CeilingObjective::reward;
-  const auto by_reward = study::searchRiderCeiling(*rig, method, {0.0}, {shipped}, options);
+  const auto by_cadence = shippedCeiling(0.0, study::CeilingObjective::cadence);
+  const auto by_reward = shippedCeiling(0.0, study::CeilingObjective::reward);
   ASSERT_TRUE(by_cadence) << by_cadence.error();
   ASSERT_TRUE(by_reward) << by_reward.error();
   EXPECT_EQ(by_reward->objective, study::CeilingObjective::reward);
@@ -181,15 +188,12 @@ TEST(RiderCeiling, AFreeRewardSearchIsTheCadenceSearch) {
 // Stimulation priced high, the reward's optimum narrows the windows and pays with cadence:
 // the trade the cadence search never makes.
 TEST(RiderCeiling, ADearRewardNarrowsTheWindows) {
-  auto rig = modelRider();
   const Pattern shipped = fes::testing::shippedDefaultPattern();
+  const auto c = shippedCeiling(8.0, study::CeilingObjective::reward);
+  ASSERT_TRUE(c) << c.error();
+  auto rig = modelRider();
   pipeline::PipelineOptions method = shortEvaluation();
   method.beta = 8.0;
-  study::CeilingOptions options;
-  options.max_evaluations = 30;
-  options.objective = study::CeilingObjective::reward;
-  const auto c = study::searchRiderCeiling(*rig, method, {0.0}, {shipped}, options);
-  ASSERT_TRUE(c) << c.error();
   auto shipped_ride = pipeline::evaluateOnRider(*rig, method, "check", shipped);
   ASSERT_TRUE(shipped_ride) << shipped_ride.error();
   const double shipped_reward = study::rewardRate(shipped_ride->recording, 2, 8.0);

@@ -188,16 +188,7 @@ class TestWizardKilled : public QObject {
 
 std::unique_ptr<SetupWizard> TestWizardKilled::reopen(const QString& projects,
                                                       const QString& rider) {
-  auto w = openWizard(reducedBudget(projects));
-  altKey(*w, Qt::Key_C);
-  QTreeWidget* list = w->welcomePage()->riderList();
-  for (int k = 0; k < list->topLevelItemCount(); ++k) {
-    if (list->topLevelItem(k)->text(0) == rider) list->setCurrentItem(list->topLevelItem(k));
-  }
-  QTest::qWait(200);  // Alt+C "clicks" the radio button after a short animation
-  altKey(*w, Qt::Key_N);
-  QTest::qWait(30);
-  return w;
+  return reopenRider(projects, rider);
 }
 
 void TestWizardKilled::killedInTrainingReopensOnLearn() {
