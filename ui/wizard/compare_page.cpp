@@ -12,6 +12,7 @@
 #include "plot/pattern_dial.h"
 #include "wizard/pattern_text.h"
 #include "wizard/report_pdf.h"
+#include "wizard/start_check_text.h"
 
 namespace fes::ui {
 namespace {
@@ -23,36 +24,12 @@ QString labelText(const std::string& label) {
   return QString::fromStdString(label);
 }
 
-// "60°, 180° and 300°"
-QString anglesText(const std::vector<double>& angles) {
-  QStringList parts;
-  for (const double a : angles) parts << QStringLiteral("%1°").arg(a, 0, 'f', 0);
-  if (parts.size() < 2) return parts.join(QString());
-  const QString last = parts.takeLast();
-  return parts.join(QStringLiteral(", ")) + QWizardPage::tr(" and ") + last;
-}
-
 // The start check's rides as a small table (start angle, each pattern's cadence), then
 // what they mean for the recommendation, for the rider.
 QString startCheckText(const pipeline::StartCheck& check) {
   QString text = QWizardPage::tr("<b>Start check</b> (%1-s rides from each angle):")
                      .arg(check.ride_s, 0, 'f', 0);
-  text += QStringLiteral("<table cellspacing=\"0\" cellpadding=\"2\"><tr><th align=\"left\">") +
-          QWizardPage::tr("start") + QStringLiteral("</th><th align=\"right\">") +
-          QWizardPage::tr("model-based") + QStringLiteral("</th><th align=\"right\">") +
-          QWizardPage::tr("fine-tuned") + QStringLiteral("</th></tr>");
-  for (std::size_t k = 0; k < check.start_deg.size(); ++k) {
-    auto cell = [](double rpm) {
-      return pipeline::startsCycling(rpm) ? QWizardPage::tr("%1 RPM").arg(rpm, 0, 'f', 1)
-                                          : QWizardPage::tr("did not start");
-    };
-    text += QStringLiteral(
-                "<tr><td>%1°</td><td align=\"right\">%2</td><td "
-                "align=\"right\">%3</td></tr>")
-                .arg(check.start_deg[k], 0, 'f', 0)
-                .arg(cell(check.model_based_rpm[k]), cell(check.fine_tuned_rpm[k]));
-  }
-  text += QStringLiteral("</table>");
+  text += startCheckTable(check, QStringLiteral("cellspacing=\"0\" cellpadding=\"2\""));
   const pipeline::RepeatComparison& c = check.comparison;
   if (c.new_start_failures > 0) {
     text += QWizardPage::tr(

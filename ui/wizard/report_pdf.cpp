@@ -9,6 +9,7 @@
 #include <QUrl>
 
 #include "wizard/pattern_text.h"
+#include "wizard/start_check_text.h"
 
 namespace fes::ui {
 namespace {
@@ -81,6 +82,46 @@ QString reportHtml(const ReportInput& in) {
            " %</p>";
     }
     if (!in.cadence.isNull()) h += "<p><img src='cadence.png' width='600'></p>";
+    h += "<h2>" + tr("Start check").toHtmlEscaped() + "</h2>";
+    if (r.start_check) {
+      const pipeline::StartCheck& check = *r.start_check;
+      h += "<p>" +
+           tr("Both patterns ridden for %1 s from each crank angle, each after the rest:")
+               .arg(check.ride_s, 0, 'f', 0)
+               .toHtmlEscaped() +
+           "</p>";
+      h += startCheckTable(check, QStringLiteral("border='1' cellpadding='4'"));
+      if (!check.comparison.comparable) {
+        h += "<p>" + tr("Neither pattern started the rider in these rides.").toHtmlEscaped() +
+             "</p>";
+      } else if (!check.allows_fine_tuned) {
+        h += "<p>" +
+             tr("The fine-tuned pattern did not start the rider from %1, where the model-based "
+                "one did: it is not recommended.")
+                 .arg(anglesText(pipeline::newStartFailureAngles(check)))
+                 .toHtmlEscaped() +
+             "</p>";
+      } else {
+        h += "<p>" +
+             tr("The fine-tuned pattern started the rider from every angle the model-based one "
+                "did.")
+                 .toHtmlEscaped() +
+             "</p>";
+      }
+    } else {
+      h += "<p>" +
+           tr("Not ridden: starts from other crank angles were not compared.").toHtmlEscaped() +
+           "</p>";
+    }
+    if (const pipeline::Evaluation* best = pipeline::recommended(r)) {
+      h += "<p><b>" +
+           tr("Recommended by the method: %1").arg(evaluationLabel(best->label)).toHtmlEscaped() +
+           "</b> (" +
+           (r.start_check ? tr("rode fastest of the patterns the start check allows")
+                          : tr("rode fastest"))
+               .toHtmlEscaped() +
+           ")</p>";
+    }
   }
   h += "<p><small>" +
        tr("The therapist decides which pattern is used; this report is a record of the "

@@ -1,6 +1,7 @@
 #pragma once
 // The printable report of a rider's run (QPdfWriter, A4): rider, setup, the patterns (as
-// text and on dials), the ten sessions, the evaluations and their cadence traces.
+// text and on dials), the ten sessions, the evaluations and their cadence traces, the start
+// check and the method's recommendation.
 #include <QImage>
 #include <QString>
 

@@ -1,0 +1,39 @@
+#include "wizard/start_check_text.h"
+
+#include <QCoreApplication>
+#include <QStringList>
+
+namespace fes::ui {
+namespace {
+
+QString tr(const char* text) { return QCoreApplication::translate("fes::ui::StartCheck", text); }
+
+}  // namespace
+
+QString anglesText(const std::vector<double>& angles) {
+  QStringList parts;
+  for (const double a : angles) parts << QStringLiteral("%1°").arg(a, 0, 'f', 0);
+  if (parts.size() < 2) return parts.join(QString());
+  const QString last = parts.takeLast();
+  return parts.join(QStringLiteral(", ")) + tr(" and ") + last;
+}
+
+QString startCheckTable(const pipeline::StartCheck& check, const QString& table_attributes) {
+  QString text = QStringLiteral("<table %1><tr><th align=\"left\">").arg(table_attributes) +
+                 tr("start") + QStringLiteral("</th><th align=\"right\">") + tr("model-based") +
+                 QStringLiteral("</th><th align=\"right\">") + tr("fine-tuned") +
+                 QStringLiteral("</th></tr>");
+  auto cell = [](double rpm) {
+    return pipeline::startsCycling(rpm) ? tr("%1 RPM").arg(rpm, 0, 'f', 1) : tr("did not start");
+  };
+  for (std::size_t k = 0; k < check.start_deg.size(); ++k) {
+    text += QStringLiteral(
+                "<tr><td>%1°</td><td align=\"right\">%2</td><td "
+                "align=\"right\">%3</td></tr>")
+                .arg(check.start_deg[k], 0, 'f', 0)
+                .arg(cell(check.model_based_rpm[k]), cell(check.fine_tuned_rpm[k]));
+  }
+  return text + QStringLiteral("</table>");
+}
+
+}  // namespace fes::ui
