@@ -121,8 +121,12 @@ std::optional<double> fineTuningGainPercent(const PipelineResult& result,
 const Evaluation* recommended(const PipelineResult& result) {
   const Evaluation* best = nullptr;
   const bool fine_tuned_ruled_out = result.start_check && !result.start_check->allows_fine_tuned;
+  // a start rescue leaves out the model-based pattern the fine-tuned one started better
+  const bool model_based_ruled_out = result.start_check && result.start_check->prefers_fine_tuned &&
+                                     findEvaluation(result, "fine_tuned") != nullptr;
   for (const Evaluation& e : result.evaluations) {
     if (fine_tuned_ruled_out && e.label == "fine_tuned") continue;
+    if (model_based_ruled_out && e.label == "model_based") continue;
     if (!best || e.mean_rpm > best->mean_rpm) best = &e;
   }
   return best;

@@ -132,7 +132,8 @@ std::optional<double> fineTuningGainPercent(const PipelineResult& result,
                                             double min_model_based_rpm = 0.0);
 
 // The evaluated pattern that rode the rider fastest (ties: the earlier, so model-based
-// before fine-tuned), leaving out a fine-tuned pattern the start check ruled out; nullptr
+// before fine-tuned), leaving out a fine-tuned pattern the start check ruled out, and the
+// model-based pattern when the check found the fine-tuned one a start rescue; nullptr
 // without evaluations.
 const Evaluation* recommended(const PipelineResult& result);
 

@@ -64,6 +64,7 @@ std::string reportJson(const PipelineResult& r, const ReportContext& c) {
                         {"spread_rpm", number(sc.comparison.spread_rpm)},
                         {"new_start_failures", sc.comparison.new_start_failures},
                         {"fine_tuned_may_be_recommended", sc.allows_fine_tuned},
+                        {"fine_tuned_rescues_starts", sc.prefers_fine_tuned},
                         {"verdict", describeStartCheck(sc)}};
   }
   // what the evaluations favour, leaving out a fine-tuned pattern the start check ruled

@@ -78,19 +78,35 @@ bool startCheckDeliversFineTuned(const std::vector<double>& model_based_rpm,
   return !compareRepeats(model_based_rpm, fine_tuned_rpm).loss;
 }
 
-std::vector<double> newStartFailureAngles(const StartCheck& check) {
-  std::vector<double> lost;
+namespace {
+
+// The check angles `first` started the rider from and `second` did not.
+std::vector<double> startedOnlyBy(const StartCheck& check, const std::vector<double>& first,
+                                  const std::vector<double>& second) {
+  std::vector<double> angles;
   for (size_t k = 0; k < check.start_deg.size(); ++k) {
-    if (startsCycling(check.model_based_rpm[k]) && !startsCycling(check.fine_tuned_rpm[k])) {
-      lost.push_back(check.start_deg[k]);
-    }
+    if (startsCycling(first[k]) && !startsCycling(second[k])) angles.push_back(check.start_deg[k]);
   }
-  return lost;
+  return angles;
+}
+
+}  // namespace
+
+std::vector<double> newStartFailureAngles(const StartCheck& check) {
+  return startedOnlyBy(check, check.model_based_rpm, check.fine_tuned_rpm);
+}
+
+std::vector<double> rescuedStartAngles(const StartCheck& check) {
+  return startedOnlyBy(check, check.fine_tuned_rpm, check.model_based_rpm);
 }
 
 void judgeStartCheck(StartCheck* check) {
   check->comparison = compareRepeats(check->model_based_rpm, check->fine_tuned_rpm);
-  check->allows_fine_tuned = check->comparison.new_start_failures == 0;
+  const RepeatComparison& c = check->comparison;
+  check->allows_fine_tuned = c.new_start_failures == 0;
+  check->prefers_fine_tuned = check->allows_fine_tuned &&
+                              c.fine_tuned_start_failures < c.model_based_start_failures &&
+                              c.fine_tuned_rpm > c.model_based_rpm;
 }
 
 std::string describeStartCheck(const StartCheck& check) {
@@ -115,8 +131,9 @@ std::string describeStartCheck(const StartCheck& check) {
       text += ", and started the rider from more angles";
     }
   }
-  text += check.allows_fine_tuned ? "; the fine-tuned pattern may be recommended"
-                                  : "; the model-based pattern is recommended";
+  text += check.prefers_fine_tuned  ? "; the fine-tuned pattern is recommended"
+          : check.allows_fine_tuned ? "; the fine-tuned pattern may be recommended"
+                                    : "; the model-based pattern is recommended";
   return text;
 }
 

@@ -85,13 +85,22 @@ struct StartCheck {
   // no new start failure (comparison.new_start_failures == 0): the product may recommend
   // the fine-tuned pattern
   bool allows_fine_tuned = true;
+  // a start rescue: allowed, it started the rider from angles the model-based pattern did
+  // not, and it rode faster over the check with a failed start as 0 RPM. The product then
+  // recommends it even where the model-based pattern rode faster in its one evaluation:
+  // a lone rider needs a pattern that gets going from wherever the crank rests (CQL.md,
+  // "Start rescues")
+  bool prefers_fine_tuned = false;
 };
 
 // The check angles the model-based pattern started the rider from and the fine-tuned one
 // did not (comparison.new_start_failures of them), in check order.
 std::vector<double> newStartFailureAngles(const StartCheck& check);
+// The check angles the fine-tuned pattern started the rider from and the model-based one
+// did not, in check order.
+std::vector<double> rescuedStartAngles(const StartCheck& check);
 
-// comparison and allows_fine_tuned of the rides' cadences (per check angle)
+// comparison, allows_fine_tuned and prefers_fine_tuned of the rides' cadences (per check angle)
 void judgeStartCheck(StartCheck* check);
 
 // One line for people: "start check (10-s rides from 60, 180 and 300 deg): the fine-tuned

@@ -249,8 +249,9 @@ Result<StageOutcome> evaluationStage(RiderProject& project, store::RowId run,
                                           fine_tuned->record.pattern);
     if (!ridden) return Error{ridden.error()};
     check = std::move(ridden).value();
-    summary +=
-        check->allows_fine_tuned ? "; start check passed" : "; start check: fine-tuned ruled out";
+    summary += check->prefers_fine_tuned  ? "; start check: fine-tuned rescues starts"
+               : check->allows_fine_tuned ? "; start check passed"
+                                          : "; start check: fine-tuned ruled out";
   }
   if (cancelled(context)) return cancelledOutcome(at);
   const store::RigSnapshot after_check{rig.describe(), rig.saveState()};

@@ -90,6 +90,24 @@ TEST(StartCheck, APatternThatStartsTheRiderFromNoAngleIsRuledOut) {
   EXPECT_NE(text.find("the model-based pattern is recommended"), std::string::npos) << text;
 }
 
+// The other way round, a start rescue: the fine-tuned pattern starts the rider from every
+// angle where the model-based one starts from none, so the check prefers it.
+TEST(StartCheck, APatternThatStartsTheRiderWhereTheOtherDoesNotIsPreferred) {
+  auto rig = modelRider();
+  const Pattern shipped = fes::testing::shippedDefaultPattern();
+  const auto check = pipeline::runStartCheck(*rig, checkOptions(), tooWeakToStart(), shipped);
+  ASSERT_TRUE(check) << check.error();
+  EXPECT_EQ(check->comparison.new_start_failures, 0);
+  EXPECT_EQ(check->comparison.model_based_start_failures, 3);
+  EXPECT_EQ(check->comparison.fine_tuned_start_failures, 0);
+  EXPECT_TRUE(check->allows_fine_tuned);
+  EXPECT_TRUE(check->prefers_fine_tuned);
+  EXPECT_EQ(pipeline::rescuedStartAngles(check.value()), (std::vector<double>{60.0, 180.0, 300.0}));
+  EXPECT_TRUE(pipeline::newStartFailureAngles(check.value()).empty());
+  const std::string text = pipeline::describeStartCheck(check.value());
+  EXPECT_NE(text.find("the fine-tuned pattern is recommended"), std::string::npos) << text;
+}
+
 // The check judges starts; cadence is the 30-s evaluation's. A weaker copy of the pattern
 // starts the rider from every angle but rides slower from each: the product may still
 // recommend it (if it rode faster in the evaluation, which it would not), while the study's
@@ -108,6 +126,7 @@ TEST(StartCheck, ASlowerPatternThatStartsTheRiderIsLeftToTheEvaluation) {
   EXPECT_EQ(check->comparison.new_start_failures, 0);
   EXPECT_TRUE(check->comparison.loss) << "slower beyond the spread of a noise-free rider";
   EXPECT_TRUE(check->allows_fine_tuned);
+  EXPECT_FALSE(check->prefers_fine_tuned) << "it rescues no start";
   EXPECT_FALSE(
       pipeline::startCheckDeliversFineTuned(check->model_based_rpm, check->fine_tuned_rpm));
 }
@@ -131,6 +150,30 @@ TEST(StartCheck, TheRecommendationLeavesOutAFineTunedPatternTheCheckRuledOut) {
   r.evaluations[1].mean_rpm = 30.0;
   r.start_check->allows_fine_tuned = true;
   EXPECT_EQ(pipeline::recommended(r)->label, "model_based") << "allowed but slower";
+  r.start_check->prefers_fine_tuned = true;
+  EXPECT_EQ(pipeline::recommended(r)->label, "fine_tuned") << "a start rescue, though slower";
+  r.evaluations.pop_back();
+  EXPECT_EQ(pipeline::recommended(r)->label, "model_based") << "no fine-tuned evaluation";
+}
+
+// judgeStartCheck's start rescue needs both: a start the model-based pattern missed, and a
+// faster check counting a failed start as 0 RPM (a fine-tuned pattern that starts from one
+// more angle at a crawl is no rescue).
+TEST(StartCheck, AStartRescueMustAlsoRideFasterOverTheCheck) {
+  pipeline::StartCheck check;
+  check.start_deg = {60.0, 180.0, 300.0};
+  check.model_based_rpm = {0.0, 46.0, 46.0};  // mean 30.7 with the stall as 0
+  check.fine_tuned_rpm = {43.5, 43.7, 43.6};  // rider 16, seed 2 (CQL.md)
+  pipeline::judgeStartCheck(&check);
+  EXPECT_TRUE(check.prefers_fine_tuned);
+  check.fine_tuned_rpm = {8.0, 9.0, 9.0};  // starts everywhere, at a crawl: mean 8.7
+  pipeline::judgeStartCheck(&check);
+  EXPECT_TRUE(check.allows_fine_tuned);
+  EXPECT_FALSE(check.prefers_fine_tuned);
+  check.fine_tuned_rpm = {43.5, 0.0, 43.6};  // rescues 60 deg, loses 180 deg
+  pipeline::judgeStartCheck(&check);
+  EXPECT_FALSE(check.allows_fine_tuned);
+  EXPECT_FALSE(check.prefers_fine_tuned);
 }
 
 TEST(StartCheck, OptionsOutsideTheirRangeAreRefusedByName) {

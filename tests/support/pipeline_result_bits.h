@@ -104,6 +104,7 @@ inline void expectSameResultToTheBit(const pipeline::PipelineResult& a,
       expectSameRecording(x.fine_tuned_rides[k], y.fine_tuned_rides[k]);
     }
     EXPECT_EQ(x.allows_fine_tuned, y.allows_fine_tuned);
+    EXPECT_EQ(x.prefers_fine_tuned, y.prefers_fine_tuned);
     EXPECT_EQ(x.comparison.new_start_failures, y.comparison.new_start_failures);
   }
 }

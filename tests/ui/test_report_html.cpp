@@ -71,6 +71,16 @@ void TestReportHtml::aFineTunedPatternThatStartsEverywhereIsRecommendedWhenFaste
                       "align=\"right\">43.0 RPM</td></tr>"),
            qPrintable(h));
   QVERIFY2(h.contains("<b>Recommended by the method: Fine-tuned</b>"), qPrintable(h));
+  // a start rescue: recommended though slower in the evaluation
+  in.result.evaluations[1].mean_rpm = 38.0;
+  check(&in, {0.1, 40.0, 41.0}, {42.0, 42.5, 43.0});
+  QVERIFY(in.result.start_check->prefers_fine_tuned);
+  const QString rescue = ui::reportHtml(in);
+  QVERIFY2(rescue.contains("started the rider from 60°, where the model-based one did not"),
+           qPrintable(rescue));
+  QVERIFY2(rescue.contains("<b>Recommended by the method: Fine-tuned</b> (it started the rider "
+                           "from more crank angles)"),
+           qPrintable(rescue));
   // neither pattern moving the rider is said as such, not as a clean start
   check(&in, {0.1, 0.0, 0.3}, {0.2, 0.1, 0.0});
   const QString none = ui::reportHtml(in);

@@ -38,6 +38,11 @@ QString startCheckText(const pipeline::StartCheck& check) {
                 .arg(anglesText(pipeline::newStartFailureAngles(check)));
   } else if (!c.comparable) {
     text += QWizardPage::tr("Neither pattern got you going in these rides.");
+  } else if (check.prefers_fine_tuned) {
+    text += QWizardPage::tr(
+                "The fine-tuned pattern got you going from %1, where the model-based one did "
+                "not, so it is recommended.")
+                .arg(anglesText(pipeline::rescuedStartAngles(check)));
   } else {
     text += QWizardPage::tr(
         "The fine-tuned pattern got you going from every angle the "
@@ -281,9 +286,11 @@ void ComparePage::showResult() {
   }
   if (const pipeline::Evaluation* best = pipeline::recommended(r)) {
     lines << "<b>" +
-                 (r.start_check ? tr("Recommended: %1 (rode fastest of the patterns the start "
-                                     "check allows).")
-                                : tr("Recommended: %1 (rode fastest)."))
+                 (r.start_check && r.start_check->prefers_fine_tuned
+                      ? tr("Recommended: %1 (gets you going from more crank angles).")
+                  : r.start_check ? tr("Recommended: %1 (rode fastest of the patterns the start "
+                                       "check allows).")
+                                  : tr("Recommended: %1 (rode fastest)."))
                      .arg(labelText(best->label)) +
                  "</b>";
     choice_->setCurrentIndex(choice_->findData(QString::fromStdString(best->label)));

@@ -94,6 +94,13 @@ QString reportHtml(const ReportInput& in) {
       if (!check.comparison.comparable) {
         h += "<p>" + tr("Neither pattern started the rider in these rides.").toHtmlEscaped() +
              "</p>";
+      } else if (check.prefers_fine_tuned) {
+        h += "<p>" +
+             tr("The fine-tuned pattern started the rider from %1, where the model-based one "
+                "did not: it is recommended.")
+                 .arg(anglesText(pipeline::rescuedStartAngles(check)))
+                 .toHtmlEscaped() +
+             "</p>";
       } else if (!check.allows_fine_tuned) {
         h += "<p>" +
              tr("The fine-tuned pattern did not start the rider from %1, where the model-based "
@@ -117,8 +124,10 @@ QString reportHtml(const ReportInput& in) {
       h += "<p><b>" +
            tr("Recommended by the method: %1").arg(evaluationLabel(best->label)).toHtmlEscaped() +
            "</b> (" +
-           (r.start_check ? tr("rode fastest of the patterns the start check allows")
-                          : tr("rode fastest"))
+           (r.start_check && r.start_check->prefers_fine_tuned
+                ? tr("it started the rider from more crank angles")
+            : r.start_check ? tr("rode fastest of the patterns the start check allows")
+                            : tr("rode fastest"))
                .toHtmlEscaped() +
            ")</p>";
     }
