@@ -29,6 +29,34 @@ QString evaluationLabel(const std::string& label) {
 
 QString cm(double m) { return QString::number(m * 100.0, 'f', 1) + " cm"; }
 
+// The start check's rides and what they mean for the recommendation, for the record.
+QString startCheckParagraphs(const pipeline::PipelineResult& r) {
+  auto paragraph = [](const QString& text) { return "<p>" + text.toHtmlEscaped() + "</p>"; };
+  if (!r.start_check) {
+    return paragraph(tr("Not ridden: starts from other crank angles were not compared."));
+  }
+  const pipeline::StartCheck& check = *r.start_check;
+  QString h =
+      paragraph(tr("Both patterns ridden for %1 s from each crank angle, each after the rest:")
+                    .arg(check.ride_s, 0, 'f', 0));
+  h += startCheckTable(check, QStringLiteral("border='1' cellpadding='4'"));
+  if (!check.comparison.comparable) {
+    return h + paragraph(tr("Neither pattern started the rider in these rides."));
+  }
+  if (check.prefers_fine_tuned) {
+    return h + paragraph(tr("The fine-tuned pattern started the rider from %1, where the "
+                            "model-based one did not: it is recommended.")
+                             .arg(anglesText(pipeline::rescuedStartAngles(check))));
+  }
+  if (!check.allows_fine_tuned) {
+    return h + paragraph(tr("The fine-tuned pattern did not start the rider from %1, where the "
+                            "model-based one did: it is not recommended.")
+                             .arg(anglesText(pipeline::newStartFailureAngles(check))));
+  }
+  return h + paragraph(tr("The fine-tuned pattern started the rider from every angle the "
+                          "model-based one did."));
+}
+
 }  // namespace
 
 QString reportHtml(const ReportInput& in) {
@@ -83,43 +111,7 @@ QString reportHtml(const ReportInput& in) {
     }
     if (!in.cadence.isNull()) h += "<p><img src='cadence.png' width='600'></p>";
     h += "<h2>" + tr("Start check").toHtmlEscaped() + "</h2>";
-    if (r.start_check) {
-      const pipeline::StartCheck& check = *r.start_check;
-      h += "<p>" +
-           tr("Both patterns ridden for %1 s from each crank angle, each after the rest:")
-               .arg(check.ride_s, 0, 'f', 0)
-               .toHtmlEscaped() +
-           "</p>";
-      h += startCheckTable(check, QStringLiteral("border='1' cellpadding='4'"));
-      if (!check.comparison.comparable) {
-        h += "<p>" + tr("Neither pattern started the rider in these rides.").toHtmlEscaped() +
-             "</p>";
-      } else if (check.prefers_fine_tuned) {
-        h += "<p>" +
-             tr("The fine-tuned pattern started the rider from %1, where the model-based one "
-                "did not: it is recommended.")
-                 .arg(anglesText(pipeline::rescuedStartAngles(check)))
-                 .toHtmlEscaped() +
-             "</p>";
-      } else if (!check.allows_fine_tuned) {
-        h += "<p>" +
-             tr("The fine-tuned pattern did not start the rider from %1, where the model-based "
-                "one did: it is not recommended.")
-                 .arg(anglesText(pipeline::newStartFailureAngles(check)))
-                 .toHtmlEscaped() +
-             "</p>";
-      } else {
-        h += "<p>" +
-             tr("The fine-tuned pattern started the rider from every angle the model-based one "
-                "did.")
-                 .toHtmlEscaped() +
-             "</p>";
-      }
-    } else {
-      h += "<p>" +
-           tr("Not ridden: starts from other crank angles were not compared.").toHtmlEscaped() +
-           "</p>";
-    }
+    h += startCheckParagraphs(r);
     if (const pipeline::Evaluation* best = pipeline::recommended(r)) {
       h += "<p><b>" +
            tr("Recommended by the method: %1").arg(evaluationLabel(best->label)).toHtmlEscaped() +
