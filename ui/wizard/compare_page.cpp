@@ -24,33 +24,6 @@ QString labelText(const std::string& label) {
   return QString::fromStdString(label);
 }
 
-// The start check's rides as a small table (start angle, each pattern's cadence), then
-// what they mean for the recommendation, for the rider.
-QString startCheckText(const pipeline::StartCheck& check) {
-  QString text = QWizardPage::tr("<b>Start check</b> (%1-s rides from each angle):")
-                     .arg(check.ride_s, 0, 'f', 0);
-  text += startCheckTable(check, QStringLiteral("cellspacing=\"0\" cellpadding=\"2\""));
-  const pipeline::RepeatComparison& c = check.comparison;
-  if (c.new_start_failures > 0) {
-    text += QWizardPage::tr(
-                "The fine-tuned pattern did not get you going from %1, where "
-                "the model-based one did, so it is not recommended.")
-                .arg(anglesText(pipeline::newStartFailureAngles(check)));
-  } else if (!c.comparable) {
-    text += QWizardPage::tr("Neither pattern got you going in these rides.");
-  } else if (check.prefers_fine_tuned) {
-    text += QWizardPage::tr(
-                "The fine-tuned pattern got you going from %1, where the model-based one did "
-                "not, so it is recommended.")
-                .arg(anglesText(pipeline::rescuedStartAngles(check)));
-  } else {
-    text += QWizardPage::tr(
-        "The fine-tuned pattern got you going from every angle the "
-        "model-based one did.");
-  }
-  return text;
-}
-
 // The box's caption: the angles while they fit on one line, else how many there are.
 QString startCheckBoxText(int angles) {
   if (angles <= 3) {
@@ -278,7 +251,7 @@ void ComparePage::showResult() {
     lines << tr("Fine-tuning changed the cadence by %1 %.").arg(*gain, 0, 'f', 1);
   }
   if (r.start_check) {
-    lines << startCheckText(*r.start_check);
+    lines << startCheckForRider(*r.start_check);
   } else {
     lines << tr(
         "<b>Start check</b>: not ridden, so starts from other crank angles were not "

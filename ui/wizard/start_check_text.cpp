@@ -36,4 +36,27 @@ QString startCheckTable(const pipeline::StartCheck& check, const QString& table_
   return text + QStringLiteral("</table>");
 }
 
+QString startCheckForRider(const pipeline::StartCheck& check) {
+  QString text =
+      tr("<b>Start check</b> (%1-s rides from each angle):").arg(check.ride_s, 0, 'f', 0);
+  text += startCheckTable(check, QStringLiteral("cellspacing=\"0\" cellpadding=\"2\""));
+  const pipeline::RepeatComparison& c = check.comparison;
+  if (c.new_start_failures > 0) {
+    text += tr("The fine-tuned pattern did not get you going from %1, where "
+               "the model-based one did, so it is not recommended.")
+                .arg(anglesText(pipeline::newStartFailureAngles(check)));
+  } else if (!c.comparable) {
+    text += tr("Neither pattern got you going in these rides.");
+  } else if (check.prefers_fine_tuned) {
+    text += tr("The fine-tuned pattern got you going from %1, where the model-based one did "
+               "not, so it is recommended.")
+                .arg(anglesText(pipeline::rescuedStartAngles(check)));
+  } else {
+    text +=
+        tr("The fine-tuned pattern got you going from every angle the "
+           "model-based one did.");
+  }
+  return text;
+}
+
 }  // namespace fes::ui

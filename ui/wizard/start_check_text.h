@@ -12,5 +12,8 @@ namespace fes::ui {
 QString anglesText(const std::vector<double>& angles);
 // An HTML table: per check angle, each pattern's cadence or "did not start".
 QString startCheckTable(const pipeline::StartCheck& check, const QString& table_attributes);
+// The Compare page's account, for the rider: a heading, the table, then what the rides mean
+// for the recommendation (ruled out, neither started, a start rescue, or no start lost).
+QString startCheckForRider(const pipeline::StartCheck& check);
 
 }  // namespace fes::ui
