@@ -3,6 +3,7 @@
 // therapist reads in the report's HTML for each verdict.
 #include <QtTest>
 
+#include "../support/judged_start_check.h"
 #include "pipeline/start_check.h"
 #include "wizard/report_pdf.h"
 
@@ -34,13 +35,8 @@ ui::ReportInput evaluated(double model_based_rpm, double fine_tuned_rpm) {
 }
 
 void check(ui::ReportInput* in, std::vector<double> model_based, std::vector<double> fine_tuned) {
-  pipeline::StartCheck c;
-  c.ride_s = 10.0;
-  c.start_deg = pipeline::checkStartAngles(3);
-  c.model_based_rpm = std::move(model_based);
-  c.fine_tuned_rpm = std::move(fine_tuned);
-  pipeline::judgeStartCheck(&c);
-  in->result.start_check = c;
+  in->result.start_check =
+      fes::testing::judgedStartCheck(std::move(model_based), std::move(fine_tuned));
 }
 
 }  // namespace

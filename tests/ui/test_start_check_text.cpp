@@ -2,6 +2,7 @@
 // for each verdict the engine's judgeStartCheck gives on rides built by hand.
 #include <QtTest>
 
+#include "../support/judged_start_check.h"
 #include "pipeline/start_check.h"
 #include "wizard/start_check_text.h"
 
@@ -14,19 +15,7 @@ class TestStartCheckText : public QObject {
   void eachVerdictIsToldToTheRider();
 };
 
-namespace {
-
-pipeline::StartCheck judged(std::vector<double> model_based, std::vector<double> fine_tuned) {
-  pipeline::StartCheck c;
-  c.ride_s = 10.0;
-  c.start_deg = pipeline::checkStartAngles(3);
-  c.model_based_rpm = std::move(model_based);
-  c.fine_tuned_rpm = std::move(fine_tuned);
-  pipeline::judgeStartCheck(&c);
-  return c;
-}
-
-}  // namespace
+using fes::testing::judgedStartCheck;
 
 void TestStartCheckText::anglesAreListedInWords() {
   QCOMPARE(ui::anglesText({60.0, 180.0, 300.0}), QString("60°, 180° and 300°"));
@@ -37,7 +26,8 @@ void TestStartCheckText::anglesAreListedInWords() {
 
 void TestStartCheckText::eachVerdictIsToldToTheRider() {
   // a start lost: not recommended, naming the angle
-  const QString lost = ui::startCheckForRider(judged({39.0, 40.0, 41.0}, {42.0, 0.2, 43.0}));
+  const QString lost =
+      ui::startCheckForRider(judgedStartCheck({39.0, 40.0, 41.0}, {42.0, 0.2, 43.0}));
   QVERIFY2(lost.startsWith("<b>Start check</b> (10-s rides from each angle):<table"),
            qPrintable(lost));
   QVERIFY2(lost.contains("<td align=\"right\">did not start</td>"), qPrintable(lost));
@@ -45,17 +35,19 @@ void TestStartCheckText::eachVerdictIsToldToTheRider() {
                          "is not recommended."),
            qPrintable(lost));
   // a start rescue: recommended, naming the angles the model-based pattern missed
-  const QString rescue = ui::startCheckForRider(judged({0.1, 40.0, 0.0}, {42.0, 42.5, 43.0}));
+  const QString rescue =
+      ui::startCheckForRider(judgedStartCheck({0.1, 40.0, 0.0}, {42.0, 42.5, 43.0}));
   QVERIFY2(rescue.contains("got you going from 60° and 300°, where the model-based one did not, "
                            "so it is recommended."),
            qPrintable(rescue));
   // no start lost or won
-  const QString same = ui::startCheckForRider(judged({39.0, 40.0, 41.0}, {38.0, 39.0, 40.0}));
+  const QString same =
+      ui::startCheckForRider(judgedStartCheck({39.0, 40.0, 41.0}, {38.0, 39.0, 40.0}));
   QVERIFY2(same.contains("got you going from every angle the model-based one did."),
            qPrintable(same));
   QVERIFY2(!same.contains("recommended"), qPrintable(same));
   // nobody moved
-  const QString none = ui::startCheckForRider(judged({0.1, 0.0, 0.3}, {0.2, 0.1, 0.0}));
+  const QString none = ui::startCheckForRider(judgedStartCheck({0.1, 0.0, 0.3}, {0.2, 0.1, 0.0}));
   QVERIFY2(none.contains("Neither pattern got you going in these rides."), qPrintable(none));
 }
 
