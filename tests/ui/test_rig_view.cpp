@@ -73,6 +73,30 @@ class TestRigView : public QObject {
     QVERIFY(figures.contains(QStringLiteral("seat 30°")));
   }
 
+  // The header's figures never run past its width: the hip's long figure was cut off at
+  // "above the cran" on the Learn page; now it breaks between words, and no word is lost.
+  void figuresWrapBetweenWordsWithinTheWidth() {
+    const QFontMetricsF fm(QFont{});
+    const QStringList items = {QStringLiteral("thigh 39.7 cm"), QStringLiteral("shank 43.0 cm"),
+                               QStringLiteral("hip 70.0 cm behind, 15.0 cm above the crank")};
+    const double width = fm.horizontalAdvance(QStringLiteral("thigh 39.7 cm  ·  shank 43.0 cm"));
+    QVERIFY(fm.horizontalAdvance(items.last()) > width);
+    const QStringList lines = fes::ui::flowItems(items, fm, width);
+    QVERIFY2(lines.size() >= 3, qPrintable(lines.join(u'|')));
+    for (const QString& line : lines) {
+      QVERIFY2(fm.horizontalAdvance(line) <= width, qPrintable(line));
+    }
+    QCOMPARE(lines.first(), QStringLiteral("thigh 39.7 cm  ·  shank 43.0 cm"));
+    auto words = [](const QString& text) {
+      QStringList w = text.split(u' ', Qt::SkipEmptyParts);
+      w.removeAll(QStringLiteral("·"));
+      return w;
+    };
+    QCOMPARE(words(lines.join(u' ')), words(items.join(u' ')));
+    // wide enough: one line, as before
+    QCOMPARE(fes::ui::flowItems(items, fm, 1e6).size(), 1);
+  }
+
   void failureMarkerAtThePedalOfTheFailingAngle() {
     RigView view;
     view.setSetup(fes::Setup{});

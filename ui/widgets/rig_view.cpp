@@ -149,25 +149,36 @@ constexpr double kPedalHalf_m = 0.05;
 
 QString cm(double metres) { return QString::number(metres * 100.0, 'f', 1); }
 
-// Items flowed into lines of `width`, separated by " · "; returns the line count.
-QStringList flow(const QStringList& items, const QFontMetricsF& fm, double width) {
+}  // namespace
+
+QStringList flowItems(const QStringList& items, const QFontMetricsF& fm, double width) {
   QStringList lines;
   QString line;
   const QString sep = QStringLiteral("  ·  ");
-  for (const QString& item : items) {
-    const QString candidate = line.isEmpty() ? item : line + sep + item;
+  auto add = [&](const QString& piece, const QString& joint) {
+    const QString candidate = line.isEmpty() ? piece : line + joint + piece;
     if (!line.isEmpty() && fm.horizontalAdvance(candidate) > width) {
       lines << line;
-      line = item;
+      line = piece;
     } else {
       line = candidate;
     }
+  };
+  for (const QString& item : items) {
+    if (fm.horizontalAdvance(item) <= width) {
+      add(item, sep);
+      continue;
+    }
+    // too wide alone: its own lines, broken between words, so nothing is cut off
+    if (!line.isEmpty()) lines << line;
+    line.clear();
+    for (const QString& word : item.split(u' ', Qt::SkipEmptyParts)) add(word, QStringLiteral(" "));
+    lines << line;
+    line.clear();
   }
   if (!line.isEmpty()) lines << line;
   return lines;
 }
-
-}  // namespace
 
 RigView::RigView(QWidget* parent) : QWidget(parent) {
   setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
@@ -354,8 +365,8 @@ double RigView::headerHeight(double width) const {
     legend << QStringLiteral("■ ") + muscleDisplayName(static_cast<MuscleGroup>(m));
   }
   legend << tr("grey: not stimulated");
-  return fm.height() * static_cast<double>(flow(figures(), fm, width).size() +
-                                           flow(legend, fm, width).size()) +
+  return fm.height() * static_cast<double>(flowItems(figures(), fm, width).size() +
+                                           flowItems(legend, fm, width).size()) +
          8.0;
 }
 
@@ -539,7 +550,7 @@ void RigView::paintEvent(QPaintEvent* /*event*/) {
   // header: the figures and the muscle legend
   p.setFont(small);
   double y = frame_.header.top();
-  for (const QString& line : flow(figures(), fm, frame_.header.width())) {
+  for (const QString& line : flowItems(figures(), fm, frame_.header.width())) {
     p.setPen(ink);
     p.drawText(QRectF(frame_.header.left(), y, frame_.header.width(), fm.height()),
                Qt::AlignLeft | Qt::AlignVCenter, line);

@@ -5,6 +5,8 @@
 // muscles as lines coloured by activation. Animates through a revolution on request; can
 // mark a crank angle where the setup fails its reach check, with the remedy text.
 #include <QElapsedTimer>
+#include <QFontMetricsF>
+#include <QStringList>
 #include <QTimer>
 #include <QWidget>
 #include <array>
@@ -18,6 +20,11 @@
 #include "setup/setup.h"
 
 namespace fes::ui {
+
+// The header's lines: `items` flowed into lines no wider than `width`, separated by " · ";
+// an item too wide alone is broken between its words (a single word wider than `width`
+// stays whole).
+QStringList flowItems(const QStringList& items, const QFontMetricsF& fm, double width);
 
 class RigView : public QWidget {
   Q_OBJECT
