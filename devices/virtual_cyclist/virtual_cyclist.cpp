@@ -4,13 +4,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.h"
 #include "rl/rng.h"
 
 namespace fes::devices {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kRadPerSToRpm = 60.0 / (2.0 * std::numbers::pi);
 // Times on the physics grid (k x 3.571 ms) are compared with a tolerance far below a step.
 constexpr double kTimeEps_s = 1e-9;
 // The jammed crank: a stiff spring-damper on the crank angle, natural frequency 40 rad/s
@@ -84,7 +84,7 @@ double VirtualCyclist::trueCrankAngleDeg() const {
   return wrapDegrees(state_.crankAngle() * kRadToDeg);
 }
 
-double VirtualCyclist::trueCadenceRpm() const { return state_.cadence() * kRadPerSToRpm; }
+double VirtualCyclist::trueCadenceRpm() const { return state_.cadence() * kRpmPerRadPerSecond; }
 
 const session::StimulationCommand& VirtualCyclist::appliedCommand() const {
   static const session::StimulationCommand kStopped = [] {
@@ -240,7 +240,7 @@ void VirtualCyclist::sampleSensor() {
       const double per_count_deg = 360.0 / sensor.counts_per_revolution;
       angle_deg = std::floor(angle_deg / per_count_deg) * per_count_deg;
     }
-    double cadence_rpm = state_.cadence() * kRadPerSToRpm;
+    double cadence_rpm = state_.cadence() * kRpmPerRadPerSecond;
     if (sensor.cadence_noise_rpm > 0.0) {
       cadence_rpm += sensor.cadence_noise_rpm * rl::standardNormal(noise_rng_);
     }

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.h"
+
 namespace fes::session {
 
 namespace {
-
-constexpr double kRadPerSecPerRpm = 2.0 * std::numbers::pi / 60.0;
 
 rl::LegState legState(const RecordingSample& s, bool left, const std::array<float, 3>& last,
                       int muscles) {
@@ -17,7 +17,7 @@ rl::LegState legState(const RecordingSample& s, bool left, const std::array<floa
   rl::LegState out;
   out.values[0] = static_cast<float>(sign * std::sin(theta));
   out.values[1] = static_cast<float>(sign * std::cos(theta));
-  out.values[2] = static_cast<float>(s.cadence_rpm * kRadPerSecPerRpm);
+  out.values[2] = static_cast<float>(s.cadence_rpm * kRadPerSecondPerRpm);
   for (int i = 0; i < muscles; ++i) out.values[3 + i] = last[i];
   return out;
 }
@@ -52,7 +52,7 @@ SessionTransitions toTransitions(const Recording& recording, const TransitionOpt
     if (flagged) {
       ++out.discarded_steps;
     } else {
-      const double next_cadence = samples[end].cadence_rpm * kRadPerSecPerRpm;
+      const double next_cadence = samples[end].cadence_rpm * kRadPerSecondPerRpm;
       for (int leg = 0; leg < 2; ++leg) {
         const bool is_left = leg == 1;
         const auto& action = is_left ? left : right;

@@ -3,16 +3,17 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/units.h"
+
 namespace fes {
 namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kRadPerSToRpm = 60.0 / (2.0 * std::numbers::pi);
 }  // namespace
 
 SimulationSummary simulatePattern(const CyclingModel& model, const Pattern& pattern,
                                   const SimulationOptions& options, const TraceSink& sink) {
   const double start = options.start_crank_deg / kRadToDeg;
-  CyclingState state(model, start, options.start_cadence_rpm / kRadPerSToRpm);
+  CyclingState state(model, start, options.start_cadence_rpm / kRpmPerRadPerSecond);
   const int updates = static_cast<int>(std::lround(options.seconds / options.pattern_update_s));
   const int half = updates / 2;
   double sum = 0.0, sum_sq = 0.0;
@@ -24,7 +25,7 @@ SimulationSummary simulatePattern(const CyclingModel& model, const Pattern& patt
       e.left[g] *= options.intensity_scale;
     }
     step(model, state, e, options.pattern_update_s);
-    const double rpm = state.cadence() * kRadPerSToRpm;
+    const double rpm = state.cadence() * kRpmPerRadPerSecond;
     if (k >= half) {
       sum += rpm;
       sum_sq += rpm * rpm;
@@ -56,7 +57,7 @@ SimulationSummary simulatePattern(const CyclingModel& model, const Pattern& patt
       count > 1 ? std::sqrt(std::max(0.0, sum_sq / count - out.mean_rpm * out.mean_rpm)) : 0.0;
   out.revolutions = (state.crankAngle() - start) / (2.0 * std::numbers::pi);
   out.max_loop_error_m = state.maxLoopError();
-  out.final_rpm = state.cadence() * kRadPerSToRpm;
+  out.final_rpm = state.cadence() * kRpmPerRadPerSecond;
   return out;
 }
 

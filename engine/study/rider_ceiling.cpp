@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numbers>
 #include <utility>
 
+#include "core/units.h"
 #include "search/compass_search.h"
 #include "study/sim_to_real.h"
 #include "study/statistics.h"
@@ -65,7 +65,7 @@ double rewardRate(const session::Recording& ride, int muscles, double beta) {
       effort += s.stimulation_right[g] * s.stimulation_right[g] +
                 s.stimulation_left[g] * s.stimulation_left[g];
     }
-    sum += s.cadence_rpm * (2.0 * std::numbers::pi / 60.0) - beta * 0.5 * effort;
+    sum += s.cadence_rpm * kRadPerSecondPerRpm - beta * 0.5 * effort;
     ++n;
   }
   return n > 0 ? sum / n : 0.0;
@@ -87,7 +87,7 @@ Result<RiderCeiling> searchRiderCeiling(session::SessionRig& rig,
   out.objective = options.objective;
   const double reward_beta = pipeline::sessionRewardBeta(method);
   const double min_improvement = options.objective == CeilingObjective::reward
-                                     ? options.min_improvement_rpm * 2.0 * std::numbers::pi / 60.0
+                                     ? options.min_improvement_rpm * kRadPerSecondPerRpm
                                      : options.min_improvement_rpm;
   std::map<Edges, double> scored;  // a revisited candidate costs nothing
   std::string failure;
