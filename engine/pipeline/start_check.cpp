@@ -109,16 +109,24 @@ void judgeStartCheck(StartCheck* check) {
                               c.fine_tuned_rpm > c.model_based_rpm;
 }
 
+StartCheckVerdict startCheckVerdict(const StartCheck& check) {
+  if (check.comparison.new_start_failures > 0) return StartCheckVerdict::start_lost;
+  if (!check.comparison.comparable) return StartCheckVerdict::nobody_started;
+  return check.prefers_fine_tuned ? StartCheckVerdict::start_rescued
+                                  : StartCheckVerdict::no_start_lost;
+}
+
 std::string describeStartCheck(const StartCheck& check) {
   char head[96];
   std::snprintf(head, sizeof head, "start check (%.0f-s rides from %s): ", check.ride_s,
                 degrees(check.start_deg).c_str());
   const RepeatComparison& c = check.comparison;
   std::string text = head;
-  if (c.new_start_failures > 0) {
+  const StartCheckVerdict verdict = startCheckVerdict(check);
+  if (verdict == StartCheckVerdict::start_lost) {
     text += "the fine-tuned pattern did not start the rider from " +
             degrees(newStartFailureAngles(check)) + ", where the model-based one did";
-  } else if (!c.comparable) {
+  } else if (verdict == StartCheckVerdict::nobody_started) {
     text += "neither pattern started the rider";
   } else {
     char line[160];

@@ -103,6 +103,16 @@ std::vector<double> rescuedStartAngles(const StartCheck& check);
 // comparison, allows_fine_tuned and prefers_fine_tuned of the rides' cadences (per check angle)
 void judgeStartCheck(StartCheck* check);
 
+// What a judged check says, the first that holds in this order; every text for people
+// (describeStartCheck, the Compare page, the printed report) tells this one.
+enum class StartCheckVerdict {
+  start_lost,      // the fine-tuned pattern did not start the rider from a model-based start
+  nobody_started,  // neither pattern cycled over the check
+  start_rescued,   // prefers_fine_tuned
+  no_start_lost,   // allowed, and no rescue
+};
+StartCheckVerdict startCheckVerdict(const StartCheck& check);
+
 // One line for people: "start check (10-s rides from 60, 180 and 300 deg): the fine-tuned
 // pattern did not start the rider from 180 deg, where the model-based one did; the
 // model-based pattern is recommended".

@@ -194,4 +194,23 @@ TEST(StartCheck, OptionsOutsideTheirRangeAreRefusedByName) {
   EXPECT_TRUE(pipeline::startCheckApplies(checkOptions(), tooWeakToStart()));
 }
 
+// One verdict for every text: a lost start comes first, even when neither pattern cycled
+// over the check (the model-based pattern started from one angle at a crawl).
+TEST(StartCheck, TheVerdictIsTheFirstThatHolds) {
+  auto verdict = [](std::vector<double> mb, std::vector<double> ft) {
+    pipeline::StartCheck check;
+    check.start_deg = {60.0, 180.0, 300.0};
+    check.model_based_rpm = std::move(mb);
+    check.fine_tuned_rpm = std::move(ft);
+    pipeline::judgeStartCheck(&check);
+    return pipeline::startCheckVerdict(check);
+  };
+  using V = pipeline::StartCheckVerdict;
+  EXPECT_EQ(verdict({39.0, 40.0, 41.0}, {42.0, 0.2, 43.0}), V::start_lost);
+  EXPECT_EQ(verdict({6.0, 0.0, 0.0}, {0.0, 0.0, 0.0}), V::start_lost);
+  EXPECT_EQ(verdict({0.1, 0.0, 0.3}, {0.2, 0.1, 0.0}), V::nobody_started);
+  EXPECT_EQ(verdict({0.0, 46.0, 46.0}, {43.5, 43.7, 43.6}), V::start_rescued);
+  EXPECT_EQ(verdict({39.0, 40.0, 41.0}, {38.0, 39.0, 40.0}), V::no_start_lost);
+}
+
 }  // namespace

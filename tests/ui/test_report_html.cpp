@@ -82,6 +82,11 @@ void TestReportHtml::aFineTunedPatternThatStartsEverywhereIsRecommendedWhenFaste
   const QString none = ui::reportHtml(in);
   QVERIFY2(none.contains("Neither pattern started the rider in these rides."), qPrintable(none));
   QVERIFY2(!none.contains("from every angle"), qPrintable(none));
+  // a start lost at a crawl is told as lost, as the Compare page and the engine tell it
+  check(&in, {6.0, 0.0, 0.0}, {0.0, 0.0, 0.0});
+  const QString crawl = ui::reportHtml(in);
+  QVERIFY2(crawl.contains("did not start the rider from 60°, where the model-based one did"),
+           qPrintable(crawl));
 }
 
 void TestReportHtml::aRunWithoutTheCheckSaysSo() {

@@ -40,18 +40,19 @@ QString startCheckParagraphs(const pipeline::PipelineResult& r) {
       paragraph(tr("Both patterns ridden for %1 s from each crank angle, each after the rest:")
                     .arg(check.ride_s, 0, 'f', 0));
   h += startCheckTable(check, QStringLiteral("border='1' cellpadding='4'"));
-  if (!check.comparison.comparable) {
-    return h + paragraph(tr("Neither pattern started the rider in these rides."));
-  }
-  if (check.prefers_fine_tuned) {
-    return h + paragraph(tr("The fine-tuned pattern started the rider from %1, where the "
-                            "model-based one did not: it is recommended.")
-                             .arg(anglesText(pipeline::rescuedStartAngles(check))));
-  }
-  if (!check.allows_fine_tuned) {
-    return h + paragraph(tr("The fine-tuned pattern did not start the rider from %1, where the "
-                            "model-based one did: it is not recommended.")
-                             .arg(anglesText(pipeline::newStartFailureAngles(check))));
+  switch (pipeline::startCheckVerdict(check)) {
+    case pipeline::StartCheckVerdict::start_lost:
+      return h + paragraph(tr("The fine-tuned pattern did not start the rider from %1, where the "
+                              "model-based one did: it is not recommended.")
+                               .arg(anglesText(pipeline::newStartFailureAngles(check))));
+    case pipeline::StartCheckVerdict::nobody_started:
+      return h + paragraph(tr("Neither pattern started the rider in these rides."));
+    case pipeline::StartCheckVerdict::start_rescued:
+      return h + paragraph(tr("The fine-tuned pattern started the rider from %1, where the "
+                              "model-based one did not: it is recommended.")
+                               .arg(anglesText(pipeline::rescuedStartAngles(check))));
+    case pipeline::StartCheckVerdict::no_start_lost:
+      break;
   }
   return h + paragraph(tr("The fine-tuned pattern started the rider from every angle the "
                           "model-based one did."));

@@ -40,23 +40,22 @@ QString startCheckForRider(const pipeline::StartCheck& check) {
   QString text =
       tr("<b>Start check</b> (%1-s rides from each angle):").arg(check.ride_s, 0, 'f', 0);
   text += startCheckTable(check, QStringLiteral("cellspacing=\"0\" cellpadding=\"2\""));
-  const pipeline::RepeatComparison& c = check.comparison;
-  if (c.new_start_failures > 0) {
-    text += tr("The fine-tuned pattern did not get you going from %1, where "
-               "the model-based one did, so it is not recommended.")
-                .arg(anglesText(pipeline::newStartFailureAngles(check)));
-  } else if (!c.comparable) {
-    text += tr("Neither pattern got you going in these rides.");
-  } else if (check.prefers_fine_tuned) {
-    text += tr("The fine-tuned pattern got you going from %1, where the model-based one did "
-               "not, so it is recommended.")
-                .arg(anglesText(pipeline::rescuedStartAngles(check)));
-  } else {
-    text +=
-        tr("The fine-tuned pattern got you going from every angle the "
-           "model-based one did.");
+  switch (pipeline::startCheckVerdict(check)) {
+    case pipeline::StartCheckVerdict::start_lost:
+      return text + tr("The fine-tuned pattern did not get you going from %1, where the "
+                       "model-based one did, so it is not recommended.")
+                        .arg(anglesText(pipeline::newStartFailureAngles(check)));
+    case pipeline::StartCheckVerdict::nobody_started:
+      return text + tr("Neither pattern got you going in these rides.");
+    case pipeline::StartCheckVerdict::start_rescued:
+      return text + tr("The fine-tuned pattern got you going from %1, where the model-based one "
+                       "did not, so it is recommended.")
+                        .arg(anglesText(pipeline::rescuedStartAngles(check)));
+    case pipeline::StartCheckVerdict::no_start_lost:
+      break;
   }
-  return text;
+  return text +
+         tr("The fine-tuned pattern got you going from every angle the model-based one did.");
 }
 
 }  // namespace fes::ui
